@@ -1,0 +1,11 @@
+# Google Benchmark programs. Each *_bench.cpp is one program in build/bin; all are also linked into agi_bench.
+file(GLOB AGI_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+if(AGI_BENCH_SOURCES)
+  add_executable(agi_bench ${AGI_BENCH_SOURCES})
+  target_link_libraries(agi_bench PRIVATE agi_options benchmark::benchmark benchmark::benchmark_main)
+  foreach(lib agi_core agi_sim agi_references agi_controllers agi_samplers agi_estimators agi_bridges agi_executive_lib)
+    if(TARGET ${lib})
+      target_link_libraries(agi_bench PRIVATE ${lib})
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,92 @@
+#pragma once
+// Parameter loading from YAML with errors that name the file, the line, the key path, the value and what was
+// expected (DESIGN.md, "Conventions"). Used at set-up only; nothing here runs in the loop.
+//
+//   ParamNode quad = ParamNode::fromFile("hardware/quads/kingfisher.yaml");
+//   double mass = quad.get<double>("mass");
+//   quad.require(mass > 0.0, "mass", "a positive mass [kg]");
+//   quad.finish();   // unknown keys are errors, not silently ignored
+//
+// Every key read through get/child/items is recorded; finish() rejects any key of the map that was not read.
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "modules/core/math.hpp"
+
+namespace agi {
+
+/// Bad user input found at set-up. what() is the full message for the user.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ParamNode {
+ public:
+  /// Loads a YAML file; a missing file or a syntax error throws ConfigError naming the file (and line).
+  static ParamNode fromFile(const std::string& path);
+  /// Parses YAML text; `name` stands for the file in messages.
+  static ParamNode fromString(const std::string& text, const std::string& name);
+
+  ParamNode(YAML::Node node, std::string file, std::string key_path);
+
+  const std::string& file() const { return *file_; }
+  /// Dotted path of this node from the file's root ("" for the root).
+  const std::string& keyPath() const { return key_path_; }
+  /// Directory against which relative paths in this file resolve.
+  std::string directory() const;
+
+  bool has(const std::string& key) const;
+  bool isMap() const { return node_.IsMap(); }
+  bool isSequence() const { return node_.IsSequence(); }
+  std::size_t size() const { return node_.size(); }
+
+  /// Required value. Supported T: double, int, bool, std::string, Vector3, Vector4, std::vector<double>.
+  template <class T>
+  T get(const std::string& key) const;
+  /// Optional value: `fallback` when the key is absent (a present key of the wrong type is still an error).
+  template <class T>
+  T get(const std::string& key, const T& fallback) const {
+    return has(key) ? get<T>(key) : fallback;
+  }
+  /// A path string resolved against this file's directory (absolute paths are kept).
+  std::string getPath(const std::string& key) const;
+
+  /// Required map (or any node) under key.
+  ParamNode child(const std::string& key) const;
+  /// Elements of the sequence under key.
+  std::vector<ParamNode> items(const std::string& key) const;
+  /// Elements of this node if it is a sequence.
+  std::vector<ParamNode> elements() const;
+  /// Scalar conversion of this node itself (for sequence elements).
+  template <class T>
+  T as() const;
+
+  /// Throws ConfigError: "<file>:<line>: key '<path.key>' = '<value>': expected <expected>".
+  [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
+  /// fail(key, expected) unless ok.
+  void require(bool ok, const std::string& key, const std::string& expected) const {
+    if (!ok) fail(key, expected);
+  }
+  /// Rejects every key of this map that no get/child/items call has read.
+  void finish() const;
+  /// Marks a key as known without reading it (e.g. 'type', read by a registry before dispatch).
+  void markRead(const std::string& key) const { read_->insert(key); }
+
+ private:
+  YAML::Node lookup(const std::string& key) const;
+  std::string fullKey(const std::string& key) const;
+  std::string location(const YAML::Node& n) const;
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string key_path_;
+  std::shared_ptr<std::set<std::string>> read_;
+};
+
+}  // namespace agi

@@ -1,0 +1,2 @@
+add_library(agi_references STATIC reference_queue.cpp)
+target_link_libraries(agi_references PUBLIC agi_core)
