@@ -79,8 +79,10 @@ std::string ParamNode::location(const YAML::Node& n) const {
 }
 
 void ParamNode::fail(const std::string& key, const std::string& expected) const {
-  const YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
-  throw ConfigError(location(n) + ": key '" + fullKey(key) + "' = '" + describe(n) + "': expected " + expected);
+  // An empty key names this node itself (sequence elements converted through as<T>()).
+  const YAML::Node n = key.empty() ? node_ : node_.IsMap() ? node_[key] : YAML::Node();
+  const std::string name = key.empty() ? key_path_ : fullKey(key);
+  throw ConfigError(location(n) + ": key '" + name + "' = '" + describe(n) + "': expected " + expected);
 }
 
 YAML::Node ParamNode::lookup(const std::string& key) const {
@@ -182,6 +184,13 @@ ParamNode ParamNode::child(const std::string& key) const {
   ParamNode c(lookup(key), *file_, fullKey(key));
   c.file_ = file_;
   return c;
+}
+
+ParamNode ParamNode::childOrFile(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (n.IsScalar()) return fromFile(getPath(key));
+  if (!n.IsMap()) fail(key, "a map, or the path of a YAML file holding one");
+  return child(key);
 }
 
 std::vector<ParamNode> ParamNode::items(const std::string& key) const {

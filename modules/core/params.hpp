@@ -59,6 +59,9 @@ class ParamNode {
 
   /// Required map (or any node) under key.
   ParamNode child(const std::string& key) const;
+  /// The map under key, or, when the value is a string, the root map of the YAML file it names (resolved like
+  /// getPath). Lets configurations share sections (a pipeline, a simulator) without copying them.
+  ParamNode childOrFile(const std::string& key) const;
   /// Elements of the sequence under key.
   std::vector<ParamNode> items(const std::string& key) const;
   /// Elements of this node if it is a sequence.

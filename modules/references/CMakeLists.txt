@@ -1,2 +1,11 @@
-add_library(agi_references STATIC reference_queue.cpp)
+add_library(agi_references STATIC
+  reference_queue.cpp
+  flatness.cpp
+  hover_reference.cpp
+  min_derivative.cpp
+  polynomial_reference.cpp
+  trajectory_csv.cpp
+  sampled_reference.cpp
+  circle_reference.cpp
+  reference_registry.cpp)
 target_link_libraries(agi_references PUBLIC agi_core)

@@ -17,7 +17,7 @@ class ReferenceQueue {
   /// Appends a reference starting when the previous one ends (or at `now` if the queue is empty or finished).
   /// Returns false when full.
   bool push(std::shared_ptr<const Reference> reference, double now);
-  /// Drops every reference (the next sample holds hover at `hold` until something is pushed).
+  /// Drops every reference; sample() returns false until something is pushed (there is no end point left to hold).
   void clear();
   /// Replaces everything by one reference starting at now.
   void replace(std::shared_ptr<const Reference> reference, double now) {
@@ -25,7 +25,8 @@ class ReferenceQueue {
     push(std::move(reference), now);
   }
 
-  /// Setpoint at absolute time t. Returns false if the queue has never held a reference.
+  /// Setpoint at absolute time t (out->state.t = t). Returns false if the queue is empty. The hold after the last
+  /// reference carries no feed-forward input (input.mode = kNone): the queue does not know the vehicle.
   bool sample(double t, Setpoint* out) const;
   /// True while some reference covers t (false once the last one has ended, i.e. while holding).
   bool active(double t) const;

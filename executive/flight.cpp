@@ -1,0 +1,190 @@
+#include "executive/flight.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "executive/mission_reference.hpp"
+
+namespace agi {
+namespace {
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string jsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string FlightSummary::toJson() const {
+  std::ostringstream os;
+  os << "{\"name\": " << jsonString(name) << ", \"completed\": " << (completed ? "true" : "false")
+     << ", \"failure\": " << (failure.empty() ? "null" : jsonString(failure)) << ", \"rmse_m\": " << jsonNumber(rmse_m)
+     << ", \"max_err_m\": " << jsonNumber(max_err_m) << ", \"max_speed_mps\": " << jsonNumber(max_speed_mps)
+     << ", \"max_speed_kmh\": " << jsonNumber(max_speed_mps * 3.6) << ", \"peak_acc_mps2\": " << jsonNumber(peak_acc_mps2)
+     << ", \"peak_acc_g\": " << jsonNumber(peak_acc_mps2 / kGravity) << ", \"gates_passed\": " << gates_passed
+     << ", \"gates_total\": " << gates_total << ", \"reference_duration_s\": " << jsonNumber(reference_duration_s)
+     << ", \"flight_time_s\": " << jsonNumber(flight_time_s) << ", \"ticks\": " << ticks
+     << ", \"wall_time_s\": " << jsonNumber(wall_time_s) << ", \"log_dir\": " << jsonString(log_dir) << "}";
+  return os.str();
+}
+
+std::string FlightSummary::toText() const {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "flight %s: %s%s\n"
+                "  position error over the reference: RMSE %.3f m, max %.3f m\n"
+                "  gates passed: %zu of %zu\n"
+                "  top speed %.2f m/s (%.1f km/h), peak acceleration %.2f m/s^2 (%.2f g)\n"
+                "  reference %.2f s, flight (take-off to touchdown) %.2f s\n"
+                "  ticks %lu, wall time %.3f s (%.0fx real time)\n"
+                "  log: %s\n",
+                name.c_str(), completed ? "completed" : "NOT completed", failure.empty() ? "" : (" (" + failure + ")").c_str(),
+                rmse_m, max_err_m, gates_passed, gates_total, max_speed_mps, max_speed_mps * 3.6, peak_acc_mps2,
+                peak_acc_mps2 / kGravity, reference_duration_s, flight_time_s, ticks, wall_time_s,
+                wall_time_s > 0.0 ? flight_time_s / wall_time_s : 0.0, log_dir.c_str());
+  return buf;
+}
+
+std::unique_ptr<Flight> Flight::fromFile(const std::string& path) {
+  const ParamNode root = ParamNode::fromFile(path);
+  std::unique_ptr<Flight> f(new Flight());
+  f->name_ = std::filesystem::path(path).stem().string();
+  f->model_ = QuadrotorModel::fromFile(root.getPath("quadrotor"));
+  auto simulator = std::make_unique<Simulator>(Simulator::fromParams(root.childOrFile("simulator"), f->model_));
+  const ExecutiveParams exec_params = ExecutiveParams::fromParams(root.childOrFile("executive"));
+  const PilotParams pilot_params = PilotParams::fromParams(root.childOrFile("pilot"));
+  auto pipeline = Pipeline::fromParams(root.childOrFile("pipeline"), f->model_, simulator.get());
+
+  const ParamNode mission = root.child("mission");
+  if (mission.has("track")) f->track_ = Track::fromFile(mission.getPath("track"));
+  std::shared_ptr<const Reference> reference =
+      makeMissionReference(mission.child("reference"), f->model_, f->track_ ? &*f->track_ : nullptr);
+  const MissionParams mission_params = MissionParams::fromParams(mission);
+  mission.finish();
+  root.finish();
+
+  // The vehicle starts on the ground below the reference's start, facing its heading.
+  const Setpoint start = reference->start();
+  QuadState initial = QuadState::hoverAt(Vector3(start.state.p.x(), start.state.p.y(), simulator->params().ground_height),
+                                         yawOf(start.state.q));
+  if (!usable(simulator->reset(initial))) throw ConfigError(path + ": the simulator rejected the initial state");
+
+  auto pilot = std::make_unique<Pilot>(pilot_params, f->model_, std::move(pipeline));
+  f->executive_ = std::make_unique<Executive>(exec_params, std::move(simulator), std::move(pilot));
+  f->mission_ = std::make_unique<Mission>(mission_params, std::move(reference));
+  // Room for the whole mission at the tick rate: the log never reallocates during the flight.
+  f->log_ = std::make_unique<FlightLog>(static_cast<std::size_t>(mission_params.timeout * exec_params.rate_hz) + 16);
+  return f;
+}
+
+FlightSummary Flight::run(const FlightOptions& options) {
+  Executive& ex = *executive_;
+  if (options.realtime) ex.setRealtime(*options.realtime);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double reference_duration = mission_->reference().duration();
+  double next_report = 0.0;
+  while (!mission_->done()) {
+    mission_->update(ex);
+    if (mission_->done()) break;
+    const bool alive = ex.tick();
+    const Pilot& pilot = ex.pilot();
+    const ForwardPass& pass = pilot.lastPass();
+    FlightLogRow row;
+    row.t = ex.time() - ex.period();
+    row.pilot = pilot.state();
+    const Simulator& sim = *ex.simulator();
+    row.truth = sim.state();
+    row.estimate_p = pass.estimate.p;
+    row.reference = pass.setpoint;
+    row.command = pass.command;
+    row.rotor_speeds = sim.rotorSpeeds();
+    log_->add(row);
+    if (!alive) mission_->update(ex);  // records the crash
+    if (options.progress && ex.time() >= next_report) {
+      std::fprintf(stderr, "[agi fly] t = %6.2f s  pilot %-8s  p = (%6.2f, %6.2f, %5.2f)  |v| = %5.2f m/s\n", ex.time(),
+                   toString(pilot.state()), row.truth.p.x(), row.truth.p.y(), row.truth.p.z(), row.truth.v.norm());
+      next_report += 2.0;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  (void)reference_duration;
+  FlightSummary summary = summarise(wall);
+
+  const std::string dir = options.out_dir.empty() ? "out/" + name_ : options.out_dir;
+  std::filesystem::create_directories(dir);
+  log_->writeCsv(dir + "/flight_log.csv");
+  if (std::isfinite(mission_->referenceStart())) {
+    log_->writeTum(dir + "/trajectory.tum", mission_->referenceStart(), mission_->referenceEnd());
+    log_->writeReferenceTum(dir + "/reference.tum", mission_->referenceStart(), mission_->referenceEnd());
+  }
+  summary.log_dir = dir;
+  {
+    std::FILE* f = std::fopen((dir + "/summary.json").c_str(), "w");
+    if (f) {
+      std::fprintf(f, "%s\n", summary.toJson().c_str());
+      std::fclose(f);
+    }
+  }
+  return summary;
+}
+
+FlightSummary Flight::summarise(double wall_time_s) const {
+  FlightSummary s;
+  s.name = name_;
+  s.ticks = executive_->ticks();
+  s.wall_time_s = wall_time_s;
+  s.reference_duration_s = mission_->reference().duration();
+  const double t0 = mission_->referenceStart();
+  const double t1 = mission_->referenceEnd();
+  double sum_sq = 0.0;
+  std::size_t n = 0;
+  double max_err = 0.0;
+  std::optional<GateJudge> judge;
+  if (track_) judge.emplace(*track_);
+  for (const FlightLogRow& r : log_->rows()) {
+    if (!(r.t >= t0 && r.t <= t1)) continue;
+    const double e = (r.truth.p - r.reference.state.p).norm();
+    sum_sq += e * e;
+    ++n;
+    max_err = std::max(max_err, e);
+    s.max_speed_mps = std::max(s.max_speed_mps, r.truth.v.norm());
+    s.peak_acc_mps2 = std::max(s.peak_acc_mps2, r.truth.a.norm());
+    if (judge) judge->add(r.truth.p);
+  }
+  if (n > 0) {
+    s.rmse_m = std::sqrt(sum_sq / static_cast<double>(n));
+    s.max_err_m = max_err;
+  }
+  if (judge) {
+    s.gates_passed = judge->passed();
+    s.gates_total = judge->total();
+  }
+  s.flight_time_s = mission_->landedTime() - mission_->takeoffTime();
+  s.failure = mission_->failure();
+  if (s.failure.empty() && !mission_->done()) s.failure = "mission did not finish";
+  if (s.failure.empty() && n == 0) s.failure = "the reference was never flown";
+  if (s.failure.empty() && judge && s.gates_passed < s.gates_total) {
+    s.failure = "passed " + std::to_string(s.gates_passed) + " of " + std::to_string(s.gates_total) + " gates";
+  }
+  s.completed = s.failure.empty();
+  return s;
+}
+
+}  // namespace agi

@@ -1,0 +1,72 @@
+#pragma once
+// A simulated flight as `agi fly CONFIG` runs it: the configuration file composed into a quadrotor model,
+// a simulator, a pipeline, a pilot, an executive and a mission; flown to its end; summarised and logged.
+//
+// Configuration keys (one YAML file; relative paths resolve against the folder of that file):
+//   quadrotor: path of a hardware/quads/*.yaml file
+//   simulator: see modules/sim/README.md
+//   executive: {rate_hz, realtime}
+//   pilot:     see PilotParams
+//   pipeline:  {estimator, sampler, controller, bridge}, each with its `type:`
+//   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout}
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "executive/executive.hpp"
+#include "executive/flight_log.hpp"
+#include "executive/mission.hpp"
+#include "executive/track.hpp"
+
+namespace agi {
+
+struct FlightSummary {
+  std::string name;
+  bool completed{false};
+  std::string failure;          ///< why the flight did not complete (empty if it did)
+  double rmse_m{NAN};           ///< position RMSE over the reference [m]
+  double max_err_m{NAN};        ///< largest position error over the reference [m]
+  double max_speed_mps{0.0};    ///< top speed over the reference [m/s]
+  double peak_acc_mps2{0.0};    ///< largest |dv/dt| over the reference [m/s^2]
+  std::size_t gates_passed{0};
+  std::size_t gates_total{0};
+  double reference_duration_s{NAN};
+  double flight_time_s{NAN};    ///< take-off to touchdown [s]
+  unsigned long ticks{0};
+  double wall_time_s{0.0};
+  std::string log_dir;
+
+  std::string toJson() const;
+  std::string toText() const;
+};
+
+struct FlightOptions {
+  std::optional<bool> realtime;  ///< overrides executive.realtime
+  std::string out_dir;           ///< where the log goes; empty: out/<config name>
+  bool progress{true};           ///< progress lines on stderr
+};
+
+class Flight {
+ public:
+  /// Loads and validates everything; throws ConfigError naming file, key and value.
+  static std::unique_ptr<Flight> fromFile(const std::string& path);
+
+  /// Flies the mission to its end (or failure) and writes the log.
+  FlightSummary run(const FlightOptions& options);
+
+  Executive& executive() { return *executive_; }
+  const QuadrotorModel& model() const { return model_; }
+
+ private:
+  Flight() = default;
+  FlightSummary summarise(double wall_time_s) const;
+
+  std::string name_;
+  QuadrotorModel model_;
+  std::unique_ptr<Executive> executive_;
+  std::unique_ptr<Mission> mission_;
+  std::optional<Track> track_;
+  std::unique_ptr<FlightLog> log_;
+};
+
+}  // namespace agi

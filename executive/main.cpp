@@ -1,0 +1,134 @@
+// agi: the command-line entry of the flight stack. Subcommands are a table, not an if/else chain.
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "executive/flight.hpp"
+#include "modules/core/params.hpp"
+
+namespace {
+
+using agi::ConfigError;
+
+int usage(std::FILE* out);
+
+// Plots are made by a Python script with Debian's matplotlib, after the flight, off any real-time path.
+void plotFlight(const std::string& dir) {
+  const std::string python = "/usr/bin/python3";
+  const std::string script = std::string(AGI_SOURCE_DIR) + "/rt_tools/plot_flight.py";
+  if (!std::filesystem::exists(python) || !std::filesystem::exists(script)) {
+    std::fprintf(stderr, "agi fly: no plot (%s or %s missing)\n", python.c_str(), script.c_str());
+    return;
+  }
+  const std::string cmd = python + " '" + script + "' '" + dir + "' > /dev/null";
+  if (std::system(cmd.c_str()) == 0) {
+    std::printf("  plot: %s/flight.png\n", dir.c_str());
+  } else {
+    std::fprintf(stderr, "agi fly: plotting failed (is python3-matplotlib installed?)\n");
+  }
+}
+
+int runFly(const std::vector<std::string>& args) {
+  std::string config;
+  agi::FlightOptions options;
+  bool json = false;
+  bool plot = true;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--json") {
+      json = true;
+    } else if (a == "--realtime") {
+      options.realtime = true;
+    } else if (a == "--quiet") {
+      options.progress = false;
+    } else if (a == "--no-plot") {
+      plot = false;
+    } else if (a == "--out") {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "agi fly: --out needs a folder\n");
+        return 2;
+      }
+      options.out_dir = args[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "agi fly: unknown option '%s'\n", a.c_str());
+      return 2;
+    } else if (config.empty()) {
+      config = a;
+    } else {
+      std::fprintf(stderr, "agi fly: one configuration file expected, got '%s' too\n", a.c_str());
+      return 2;
+    }
+  }
+  if (config.empty()) {
+    std::fprintf(stderr, "agi fly: which configuration? e.g. agi fly configs/race.yaml\n");
+    return 2;
+  }
+  auto flight = agi::Flight::fromFile(config);
+  const agi::FlightSummary summary = flight->run(options);
+  std::printf("%s", summary.toText().c_str());
+  if (plot) plotFlight(summary.log_dir);
+  if (json) std::printf("%s\n", summary.toJson().c_str());
+  return summary.completed ? 0 : 1;
+}
+
+int runCheck(const std::vector<std::string>& args) {
+  if (args.empty()) {
+    std::fprintf(stderr, "agi check: which configuration files?\n");
+    return 2;
+  }
+  for (const std::string& config : args) {
+    agi::Flight::fromFile(config);
+    std::printf("%s: ok\n", config.c_str());
+  }
+  return 0;
+}
+
+int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+const std::array<Subcommand, 3> kSubcommands{{
+    {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR]: a simulated flight through the executive",
+     &runFly},
+    {"check", "check CONFIG...: load and validate configurations without flying", &runCheck},
+    {"help", "help: this text", &runHelp},
+}};
+
+int usage(std::FILE* out) {
+  std::fprintf(out, "usage: agi <command> [arguments]\n\ncommands:\n");
+  for (const auto& c : kSubcommands) std::fprintf(out, "  %s\n", c.summary);
+  return out == stdout ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage(stderr);
+  const std::string_view name = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& c : kSubcommands) {
+    if (name == c.name) {
+      try {
+        return c.run(args);
+      } catch (const ConfigError& e) {
+        std::fprintf(stderr, "agi %s: configuration error: %s\n", c.name, e.what());
+        return 2;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "agi %s: error: %s\n", c.name, e.what());
+        return 1;
+      }
+    }
+  }
+  std::fprintf(stderr, "agi: unknown command '%s'\n", argv[1]);
+  return usage(stderr);
+}

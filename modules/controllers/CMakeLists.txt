@@ -1,0 +1,2 @@
+add_library(agi_controllers STATIC geometric_controller.cpp thrust_allocation.cpp controller_registry.cpp)
+target_link_libraries(agi_controllers PUBLIC agi_core)

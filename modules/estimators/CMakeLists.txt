@@ -1,0 +1,2 @@
+add_library(agi_estimators STATIC feedthrough_estimator.cpp estimator_registry.cpp)
+target_link_libraries(agi_estimators PUBLIC agi_core)
