@@ -13,9 +13,10 @@ mission:
   track: tracks/race_uzh_7g.yaml
   reference:
     type: race
-    approach: 0.8                 # [m] pre/post points before and after each gate centre
+    approach: 2.5                 # [m] pre/post points before and after each gate centre
     v_max: 16.7                   # [m/s] = 60 km/h
     thrust_margin: 0.85
     yaw_mode: constant
+    shrink_evaluations: 600       # greedy per-segment shortening: every segment at its own limit
   hover_before: 1.0
   hover_after: 1.0

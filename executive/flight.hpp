@@ -55,6 +55,7 @@ class Flight {
   FlightSummary run(const FlightOptions& options);
 
   Executive& executive() { return *executive_; }
+  const Reference& reference() const { return mission_->reference(); }
   const QuadrotorModel& model() const { return model_; }
 
  private:

@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "executive/flight.hpp"
+#include "executive/reference_report.hpp"
+#include "modules/references/sampled_reference.hpp"
+#include "modules/references/trajectory_csv.hpp"
 #include "modules/core/params.hpp"
 
 namespace {
@@ -89,6 +92,44 @@ int runCheck(const std::vector<std::string>& args) {
   return 0;
 }
 
+int runPlan(const std::vector<std::string>& args) {
+  std::string config;
+  std::string csv;
+  double dt = 0.01;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--csv" && i + 1 < args.size()) {
+      csv = args[++i];
+    } else if (args[i] == "--dt" && i + 1 < args.size()) {
+      dt = std::stod(args[++i]);
+    } else if (config.empty() && !args[i].empty() && args[i][0] != '-') {
+      config = args[i];
+    } else {
+      std::fprintf(stderr, "agi plan: unexpected argument '%s'\n", args[i].c_str());
+      return 2;
+    }
+  }
+  if (config.empty() || !(dt > 0.0)) {
+    std::fprintf(stderr, "agi plan: usage: agi plan CONFIG [--csv FILE] [--dt SECONDS]\n");
+    return 2;
+  }
+  auto flight = agi::Flight::fromFile(config);
+  const agi::Reference& ref = flight->reference();
+  std::printf("reference of %s (%s):\n%s", config.c_str(), ref.name(),
+              agi::reportReference(ref, flight->model()).toText(flight->model()).c_str());
+  if (!csv.empty()) {
+    std::vector<agi::Setpoint> points;
+    const double span = std::isfinite(ref.duration()) ? ref.duration() : 10.0;
+    for (double t = 0.0; t <= span + 1e-9; t += dt) {
+      agi::Setpoint s;
+      ref.sample(std::min(t, span), &s);
+      points.push_back(s);
+    }
+    agi::writeTrajectoryCsv(csv, agi::SampledReference::rowsFromSetpoints(points, flight->model()));
+    std::printf("  written: %s (%zu rows, every %.3f s)\n", csv.c_str(), points.size(), dt);
+  }
+  return 0;
+}
+
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
 struct Subcommand {
@@ -97,9 +138,11 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 3> kSubcommands{{
+const std::array<Subcommand, 4> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR]: a simulated flight through the executive",
      &runFly},
+    {"plan", "plan CONFIG [--csv FILE] [--dt S]: what the configuration's reference asks of the vehicle; write it as CSV",
+     &runPlan},
     {"check", "check CONFIG...: load and validate configurations without flying", &runCheck},
     {"help", "help: this text", &runHelp},
 }};

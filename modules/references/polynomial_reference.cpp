@@ -40,6 +40,8 @@ std::optional<std::pair<std::string, std::string>> PolynomialPlan::validationErr
   if (!(max_deviation >= 0.0) || !std::isfinite(max_deviation))
     return E{"max_deviation", "a distance >= 0 [m] (0: no corridor)"};
   if (limit_iterations < 0 || limit_iterations > 100) return E{"limit_iterations", "an integer in [0, 100]"};
+  if (shrink_evaluations < 0 || shrink_evaluations > 100000)
+    return E{"shrink_evaluations", "an integer in [0, 100000]"};
   if (max_insertions < 0 || max_insertions > 100) return E{"max_insertions", "an integer in [0, 100]"};
   if (!(v_max > 0.0) || !std::isfinite(v_max)) return E{"v_max", "a positive speed limit [m/s]"};
   if (!(thrust_margin > 0.0 && thrust_margin <= 1.0)) return E{"thrust_margin", "a fraction in (0, 1]"};
@@ -99,6 +101,7 @@ PolynomialPlan PolynomialPlan::fromParams(const ParamNode& node, std::vector<Vec
   plan.min_height = node.get<double>("min_height", plan.min_height);
   plan.max_deviation = node.get<double>("max_deviation", plan.max_deviation);
   plan.max_insertions = node.get<int>("max_insertions", plan.max_insertions);
+  plan.shrink_evaluations = node.get<int>("shrink_evaluations", plan.shrink_evaluations);
   if (const auto err = plan.validationError()) node.fail(err->first, err->second);
   return plan;
 }
@@ -275,6 +278,47 @@ struct PolynomialPlanner {
     }
     *summary = s;
     return ok;
+  }
+
+  /// Like check(), but stops at the first violation (for the many candidates of shrink()).
+  bool withinLimits() const {
+    const double duration = ref.duration();
+    const int n = std::max(1, static_cast<int>(std::ceil(duration / plan.check_dt)));
+    const double collective_max = plan.thrust_margin * model.collectiveThrustMax();
+    Setpoint sp;
+    for (int i = 0; i <= n; ++i) {
+      ref.sample(duration * i / n, &sp);
+      const QuadState& x = sp.state;
+      if (!(x.v.norm() <= plan.v_max && model.mass * (x.a - kGravityVector).norm() <= collective_max &&
+            x.f.maxCoeff() <= model.thrust_max && x.f.minCoeff() >= model.thrust_min &&
+            (x.w.cwiseAbs().array() <= model.body_rate_max.array()).all() && x.f.allFinite()))
+        return false;
+    }
+    return true;
+  }
+
+  /// Greedy per-segment shortening after the scaling: each round tries to shorten every segment by `step` and keeps
+  /// a change only if the whole trajectory stays within the limits and keeps its shape (min-snap couples all
+  /// segments, so every candidate is re-planned and re-checked). The step halves when a round gains nothing.
+  /// Bounded by plan.shrink_evaluations re-plans; deterministic.
+  std::vector<double> shrink(std::vector<double> times) {
+    int budget = plan.shrink_evaluations;
+    double step = 0.2;
+    while (step > 0.01 && budget > 0) {
+      bool gained = false;
+      for (std::size_t i = 0; i < times.size() && budget > 0; ++i, --budget) {
+        std::vector<double> candidate = times;
+        candidate[i] *= 1.0 - step;
+        build(candidate);
+        if (withinLimits() && strayingSegments().empty()) {
+          times = std::move(candidate);
+          gained = true;
+        }
+      }
+      if (!gained) step *= 0.5;
+    }
+    build(times);
+    return times;
   }
 
   std::vector<double> initialTimes() const {
@@ -462,6 +506,7 @@ struct PolynomialPlanner {
       }
       factor = bisect(best, 1e-4);
       times = scaled(best, factor);
+      if (plan.shrink_evaluations > 0) times = shrink(times);
       factor = sum(times) / sum(initialTimes());
     }
     build(times);

@@ -22,6 +22,10 @@
 // (4) `limit_iterations` rounds of T_i *= clamp(u_i^(1/4), 0.7, 1.4), u_i being segment i's use of the limits
 // (1 at a limit, ~ 1/factor^2), each followed by step (3): the limiting segments get longer, the others shorter.
 // Stops at the first round that changes the shape (floor/corridor) or gains no time.
+// (5) optional greedy shortening (`shrink_evaluations` > 0): rounds over the segments, each shortened by a step
+// (20 %, halved when a round gains nothing) and kept only if the re-planned trajectory stays within the limits
+// and keeps its shape; at most shrink_evaluations re-plans. Uniform scaling is ruled by the single worst spot of
+// the track; this lets every other segment run at its own limit.
 //
 // Shape: a segment whose path dips below `min_height` or leaves the corridor of radius `max_deviation` about its
 // straight line is split at the line's midpoint and the plan repeated (Richter, Bry & Roy's waypoint insertion),
@@ -71,6 +75,7 @@ struct PolynomialPlan {
   bool scale_to_limits{true};         ///< global time scaling by bisection
   int time_iterations{30};            ///< bound on the refinement's gradient steps
   int limit_iterations{8};            ///< rounds of the per-segment stretch rule after the global scaling
+  int shrink_evaluations{0};          ///< re-plans allowed to the greedy per-segment shortening (0: off)
   double check_dt{0.005};             ///< sampling step of the limit check [s]
   double min_height{0.0};             ///< floor [m] (world z = 0 is the ground): the path stays above it
   double max_deviation{3.0};          ///< corridor [m] about each straight segment; 0: none

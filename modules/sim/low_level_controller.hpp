@@ -3,9 +3,9 @@
 //
 // SimpleLowLevelController ("simple"):
 //   kRotorThrusts:  f_i = clamp(f_cmd_i, thrust_min, thrust_max),   omega_cmd_i = speedFromThrust(f_i)
-//                   (QuadrotorModel::speedFromThrust, precomputed as ThrustToSpeed)
 //                   except that all four thrusts <= 0 (Command::off) stop the motors (omega_cmd = 0), as a
-//                   disarm does; an armed ESC otherwise idles at its minimum.
+//                   disarm does; otherwise an armed ESC idles at its minimum.
+//                   (speedFromThrust: QuadrotorModel::speedFromThrust, with its constants precomputed in ThrustToSpeed)
 //   kCollectiveThrustBodyRates:
 //                   w_des = clamp(body_rates, -body_rate_max, body_rate_max)
 //                   tau   = J K (w_des - w) + w x J w                        K = diag(rate_gains) [1/s]

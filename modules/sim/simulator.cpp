@@ -173,13 +173,16 @@ Status Simulator::advanceTo(double t) {
 }
 
 void Simulator::writeOutputs() {
-  const Matrix3 r = RigidBody::rotation(x_(RigidBody::kQ), x_(RigidBody::kQ + 1), x_(RigidBody::kQ + 2),
-                                        x_(RigidBody::kQ + 3));
+  // Read as scalars: x_ was just stored two entries at a time, and a 16-byte load across two such stores (e.g. v
+  // at entries 7..9) cannot be forwarded and stalls (measured: a fifth of the Euler step).
+  const double qw = x_(RigidBody::kQ), qx = x_(RigidBody::kQ + 1), qy = x_(RigidBody::kQ + 2),
+               qz = x_(RigidBody::kQ + 3);
+  const Matrix3 r = RigidBody::rotation(qw, qx, qy, qz);
   state_.t = t0_ + static_cast<double>(steps_) * params_.dt;  // no drift from summing dt
-  state_.p = x_.segment<3>(RigidBody::kP);
-  state_.q = quatFromWxyz(x_.segment<4>(RigidBody::kQ));
-  state_.v = x_.segment<3>(RigidBody::kV);
-  state_.w = x_.segment<3>(RigidBody::kW);
+  state_.p = Vector3(x_(RigidBody::kP), x_(RigidBody::kP + 1), x_(RigidBody::kP + 2));
+  state_.q = Quaternion(qw, qx, qy, qz);
+  state_.v = Vector3(x_(RigidBody::kV), x_(RigidBody::kV + 1), x_(RigidBody::kV + 2));
+  state_.w = Vector3(x_(RigidBody::kW), x_(RigidBody::kW + 1), x_(RigidBody::kW + 2));
   v_body_ = r.transpose() * state_.v;  // also the rotor model's input in the next step
   // The accelerometer reads the specific force in the body frame; resting, the floor supplies it (-g, rotated).
   imu_.acc = on_ground_ ? Vector3(kGravity * r.row(2).transpose()) : body_.specificForce(v_body_);
