@@ -11,6 +11,7 @@ function(agi_add_test)
                        PROPERTIES ENVIRONMENT "AGI_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
+add_subdirectory(support)
 foreach(part core references samplers estimators controllers sim bridges executive)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
