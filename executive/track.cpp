@@ -34,8 +34,23 @@ bool Gate::passedBy(const Vector3& a, const Vector3& b, double tolerance) const 
   const Vector3 local = rotation.transpose() * (hit - position);
   switch (shape) {
     case Shape::kRectangle:
-    case Shape::kTriangle:
       return std::abs(local.x()) <= 0.5 * height + tolerance && std::abs(local.y()) <= 0.5 * width + tolerance;
+    case Shape::kTriangle: {
+      // Base along gate y at x = -height/2, apex at x = +height/2 (the layout of the TOGT-Planner track files).
+      // Inside when within `tolerance` of the triangle: every edge's outward distance <= tolerance.
+      const Eigen::Vector2d v[3] = {{-0.5 * height, 0.5 * width}, {0.5 * height, 0.0}, {-0.5 * height, -0.5 * width}};
+      const Eigen::Vector2d q = local.head<2>();
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d& v0 = v[k];
+        const Eigen::Vector2d& v1 = v[(k + 1) % 3];
+        const Eigen::Vector2d& v2 = v[(k + 2) % 3];
+        Eigen::Vector2d edge_normal(v1.y() - v0.y(), v0.x() - v1.x());
+        edge_normal.normalize();
+        if (edge_normal.dot(v2 - v0) > 0.0) edge_normal = -edge_normal;  // outward
+        if (edge_normal.dot(q - v0) > tolerance) return false;
+      }
+      return true;
+    }
     case Shape::kPentagon:
     case Shape::kHexagon: return local.head<2>().norm() <= radius + tolerance;
     case Shape::kBall: break;

@@ -3,7 +3,8 @@
 # TOGT-Planner, MIT licence), restated here so that the main flight needs nothing outside the repository.
 # Gate frame: rotation rpy (degrees, applied as Rz(yaw) Ry(pitch) Rx(roll)); its local z axis is the direction of
 # passage, its local x and y axes span the opening.
-# shape: rectangle (width x height), triangle (width x height bounding box), pentagon (radius),
+# shape: rectangle (width x height), triangle (base `width` along gate y at gate x = -height/2, apex at
+#        x = +height/2), pentagon (radius),
 #        hexagon (side = circumradius), ball (radius: the path must pass within it).
 start: [-5.0, 4.5, 1.2]
 end: [4.75, -0.9, 1.2]

@@ -34,6 +34,15 @@ TEST(Flight, CircleIsTrackedWithinFiveCentimetres) {
   EXPECT_NEAR(s.max_speed_mps, 5.0, 0.3);
 }
 
+TEST(Flight, ExternalTimeOptimalTrajectoryIsTrackedWithinFifteenCentimetres) {
+  // shared/data/external/togt-planner/togt_traj.csv: 69 km/h, 3.3 g, planned by another tool for another vehicle.
+  const FlightSummary s = fly("race_togt.yaml");
+  EXPECT_TRUE(s.completed) << s.failure;
+  EXPECT_LT(s.rmse_m, 0.15);
+  EXPECT_EQ(s.gates_passed, 7u);
+  EXPECT_GT(s.max_speed_mps, 18.0);
+}
+
 TEST(Flight, RaceConfigPassesAllGates) {
   const FlightSummary s = fly("race.yaml");
   EXPECT_TRUE(s.completed) << s.failure;

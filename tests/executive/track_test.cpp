@@ -30,6 +30,18 @@ TEST(Track, AGateIsPassedOnlyThroughItsOpening) {
   EXPECT_FALSE(g.passedBy(g.position - n, g.position - 0.5 * n, 0.0)) << "stopping short is no passage";
 }
 
+TEST(Track, ATriangleGateIsPassedInsideTheTriangleNotInItsBoundingBox) {
+  const Track t = loadTrack();
+  const Gate& g = t.gates[0];  // triangle 2.4 x 2.4, apex up (gate x is world up for rpy (0, -90, yaw))
+  const Vector3 n = g.normal();
+  const Vector3 up = g.rotation.col(0), side = g.rotation.col(1);
+  auto through = [&](const Vector3& p) { return g.passedBy(p - n, p + n, 0.0); };
+  EXPECT_TRUE(through(g.position));
+  EXPECT_TRUE(through(g.position - 1.1 * up + 1.0 * side)) << "near a base corner";
+  EXPECT_FALSE(through(g.position + 1.1 * up + 1.0 * side)) << "a top corner of the box is outside the triangle";
+  EXPECT_TRUE(g.passedBy(g.position + 1.1 * up + 0.7 * side - n, g.position + 1.1 * up + 0.7 * side + n, 0.7));
+}
+
 TEST(Track, JudgeCountsGatesOnlyInOrder) {
   const Track t = loadTrack();
   GateJudge judge(t);
