@@ -5,15 +5,6 @@
 #include <stdexcept>
 
 namespace agi {
-namespace {
-/// m! / (m - r)!: factor of tau^(m-r) in the r-th derivative of tau^m.
-double fallingFactorial(int m, int r) {
-  double f = 1.0;
-  for (int i = 0; i < r; ++i) f *= static_cast<double>(m - i);
-  return f;
-}
-}  // namespace
-
 MinimumDerivativeSolver::MinimumDerivativeSolver(int k) : k_(k) {
   if (k < 1 || k > 4) throw std::invalid_argument("MinimumDerivativeSolver: k must be in 1..4");
   const int n = 2 * k;

@@ -16,6 +16,13 @@
 
 namespace agi {
 
+/// m! / (m - r)!: the factor of tau^(m-r) in the r-th derivative of tau^m.
+inline double fallingFactorial(int m, int r) {
+  double f = 1.0;
+  for (int i = 0; i < r; ++i) f *= static_cast<double>(m - i);
+  return f;
+}
+
 class MinimumDerivativeSolver {
  public:
   /// k = 3 minimises jerk (quintic segments), k = 4 snap (septic segments).

@@ -11,14 +11,6 @@
 
 namespace agi {
 
-namespace {
-double fallingFactorial(int m, int r) {
-  double f = 1.0;
-  for (int i = 0; i < r; ++i) f *= static_cast<double>(m - i);
-  return f;
-}
-}  // namespace
-
 // ---------------------------------------------------------------------------------------------------------------
 // Plan parameters
 

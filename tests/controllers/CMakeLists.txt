@@ -1,3 +1,3 @@
 agi_add_test(NAME controllers_test
              SOURCES thrust_allocation_test.cpp geometric_controller_test.cpp geometric_closed_loop_test.cpp
-             LIBS agi_controllers)
+             LIBS agi_controllers agi_test_allocation_counter)

@@ -2,29 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <limits>
-#include <new>
 
 #include "modules/controllers/controller_registry.hpp"
 #include "modules/core/params.hpp"
-
-// Counts every heap allocation of the test binary, to prove compute() makes none.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.hpp"
 
 namespace agi {
 namespace {
@@ -210,13 +192,13 @@ TEST_F(GeometricControllerTest, ComputeDoesNotAllocate) {
   QuadState bad = x;
   bad.v.x() = std::numeric_limits<double>::quiet_NaN();
   Command cmd;
-  const long before = g_allocations.load();
+  const test::AllocationScope allocations;
   for (int i = 0; i < 100; ++i) {
     c.compute(x, h, &cmd);
     c_ctbr.compute(x, h, &cmd);
     c.compute(bad, h, &cmd);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocations.count(), 0u);
 }
 
 TEST_F(GeometricControllerTest, RegistryBuildsTheExampleConfiguration) {

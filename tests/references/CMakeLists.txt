@@ -1,6 +1,5 @@
 agi_add_test(NAME references_test
   SOURCES
-    allocation_counter.cpp
     flatness_test.cpp
     min_derivative_test.cpp
     polynomial_reference_test.cpp
@@ -10,4 +9,4 @@ agi_add_test(NAME references_test
     hover_reference_test.cpp
     reference_queue_test.cpp
     reference_registry_test.cpp
-  LIBS agi_references)
+  LIBS agi_references agi_test_allocation_counter)

@@ -1,17 +1,18 @@
 #pragma once
 // Shared helpers of the references tests: the reference quadrotor, paths from the repository root, and a count of
-// heap allocations (global operator new is replaced in allocation_counter.cpp).
+// heap allocations (global operator new is replaced by tests/support/allocation_counter.cpp).
 #include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "modules/core/quadrotor.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 namespace agi::test {
 
-/// Heap allocations made by this process so far (all threads).
-std::size_t allocationCount();
+/// Heap allocations made by this thread so far (tests/support/allocation_counter.hpp).
+inline std::size_t allocationCount() { return threadAllocations(); }
 
 inline std::string sourceDir() {
   const char* dir = std::getenv("AGI_SOURCE_DIR");
