@@ -221,6 +221,9 @@ void Pilot::tick(double t) {
     }
   }
 
+  // On the ground or after a failsafe nothing is tracked: the logged setpoint is where the vehicle is.
+  if (!flying()) pass_.setpoint.state = QuadState::hoverAt(last_estimate_.p, yawOf(last_estimate_.q), t);
+
   switch (state_) {
     case PilotState::kOff:
       pass_.command = Command::off(t);

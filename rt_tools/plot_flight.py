@@ -18,6 +18,9 @@ def main(out_dir):
     if not rows:
         sys.exit(f"{out_dir}/flight_log.csv: no rows")
     t = [float(r["t"]) for r in rows]
+    # Only the airborne part: on the ground there is nothing to track.
+    rows = [r for r in rows if r["pilot"] in ("TAKEOFF", "HOVER", "TRACKING", "LAND")] or rows
+    t = [float(r["t"]) for r in rows]
     tracking = [r["pilot"] == "TRACKING" for r in rows]
     get = lambda k: [float(r[k]) for r in rows]  # noqa: E731
     px, py, pz = get("p_x"), get("p_y"), get("p_z")
@@ -34,6 +37,7 @@ def main(out_dir):
     ax[0].set_title("path (top view)")
     ax[0].legend()
     ax[1].plot(t, err, "C3", lw=1)
+    ax[1].set_ylim(0, max(err) * 1.1 if err else 1)
     ax[1].fill_between(t, 0, max(err) if err else 1, where=tracking, color="C2", alpha=0.1, label="TRACKING")
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel("|p - p_ref| [m]")
