@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -31,10 +30,22 @@ struct Failure {
   std::string file;
   std::string message;
 };
-Failure loadEdited(const std::string& pattern, const std::string& replacement) {
+// Replaces the first `pattern` (literal text; with whole_line, through the end of its line) by `replacement`.
+std::string replaceFirst(const std::string& text, const std::string& pattern, const std::string& replacement,
+                         bool whole_line = false) {
+  const std::size_t at = text.find(pattern);
+  if (at == std::string::npos) return text;
+  std::size_t length = pattern.size();
+  if (whole_line) {
+    const std::size_t eol = text.find('\n', at);
+    length = (eol == std::string::npos ? text.size() : eol + 1) - at;
+  }
+  return text.substr(0, at) + replacement + text.substr(at + length);
+}
+
+Failure loadEdited(const std::string& pattern, const std::string& replacement, bool whole_line = false) {
   const std::string text = kingfisherText();
-  const std::string edited = std::regex_replace(text, std::regex(pattern), replacement,
-                                                std::regex_constants::format_first_only);
+  const std::string edited = replaceFirst(text, pattern, replacement, whole_line);
   EXPECT_NE(edited, text) << "pattern not found: " << pattern;
   const std::string file = (std::filesystem::temp_directory_path() /
                             ("agi_quad_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
@@ -98,7 +109,7 @@ TEST(QuadrotorModel, RejectsANegativeMass) {
 }
 
 TEST(QuadrotorModel, RejectsAnInertiaThatIsNotPositiveDefinite) {
-  const Failure f = loadEdited("inertia: \\[0.0025, 0.0021, 0.0043\\]", "inertia: [0.0025, -0.0021, 0.0043]");
+  const Failure f = loadEdited("inertia: [0.0025, 0.0021, 0.0043]", "inertia: [0.0025, -0.0021, 0.0043]");
   expectNames(f, "inertia", "[0.0025, -0.0021, 0.0043]");
   EXPECT_NE(f.message.find("positive-definite"), std::string::npos) << f.message;
 }
@@ -117,7 +128,7 @@ TEST(QuadrotorModel, RejectsAnUnknownKey) {
 }
 
 TEST(QuadrotorModel, RejectsAMissingKey) {
-  const Failure f = loadEdited("thrust_map: [^\\n]*\\n", "");
+  const Failure f = loadEdited("thrust_map: ", "", true);
   expectNames(f, "thrust_map", "");
   EXPECT_NE(f.message.find("is missing"), std::string::npos) << f.message;
 }
@@ -129,23 +140,23 @@ TEST(QuadrotorModel, RejectsAValueOfTheWrongType) {
 }
 
 TEST(QuadrotorModel, RejectsABadSpin) {
-  const Failure f = loadEdited("spin:  1\\}", "spin:  2}");
+  const Failure f = loadEdited("spin:  1}", "spin:  2}");
   expectNames(f, "rotors[0].spin", "2");
 }
 
 TEST(QuadrotorModel, RejectsAnUnknownKeyInARotor) {
-  expectNames(loadEdited("spin:  1\\}", "spin:  1, kv: 2400}"), "rotors[0].kv", "");
+  expectNames(loadEdited("spin:  1}", "spin:  1, kv: 2400}"), "rotors[0].kv", "");
 }
 
 TEST(QuadrotorModel, RejectsTheWrongNumberOfRotors) {
-  const Failure f = loadEdited("  - \\{position: \\[ 0.075,  0.10, 0.0\\], spin: -1\\}[^\\n]*\\n", "");
+  const Failure f = loadEdited("  - {position: [ 0.075,  0.10, 0.0], spin: -1}", "", true);
   expectNames(f, "rotors", "");
   EXPECT_NE(f.message.find("exactly 4 rotors (got 3)"), std::string::npos) << f.message;
 }
 
 TEST(QuadrotorModel, FromParamsNamesTheSourceGivenToFromString) {
   std::string text = kingfisherText();
-  text = std::regex_replace(text, std::regex("motor_time_constant: 0.033"), "motor_time_constant: 0.0");
+  text = replaceFirst(text, "motor_time_constant: 0.033", "motor_time_constant: 0.0");
   try {
     QuadrotorModel::fromParams(ParamNode::fromString(text, "inline.yaml"));
     FAIL() << "no error";
