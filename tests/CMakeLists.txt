@@ -12,7 +12,7 @@ function(agi_add_test)
 endfunction()
 
 add_subdirectory(support)
-foreach(part core references samplers estimators controllers sim bridges executive)
+foreach(part core references samplers estimators controllers sim bridges executive rt_tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
