@@ -2,3 +2,7 @@
 add_library(agi_rt_tools STATIC
   rt_check.cpp latency_stats.cpp cyclictest.cpp child_process.cpp text_util.cpp)
 target_link_libraries(agi_rt_tools PUBLIC agi_core agi_options Threads::Threads)
+
+# Linked into a program, replaces its operator new with a per-thread counting one (tests, agi rt-bench).
+add_library(agi_allocation_counter STATIC allocation_counter.cpp)
+target_link_libraries(agi_allocation_counter PUBLIC agi_options)

@@ -1,21 +1,8 @@
 #pragma once
-// Counts heap allocations made through the global operator new (replaced in allocation_counter.cpp) by the
-// calling thread, so that tests can prove a real-time step allocates nothing (STYLE.md, example 12).
-#include <cstddef>
+// Tests count allocations with the project's counter (rt_tools/allocation_counter.hpp).
+#include "rt_tools/allocation_counter.hpp"
 
 namespace agi::test {
-
-/// Allocations made by this thread since the program started.
-std::size_t threadAllocations();
-
-/// Allocations by this thread within the scope's lifetime.
-class AllocationScope {
- public:
-  AllocationScope() : start_(threadAllocations()) {}
-  std::size_t count() const { return threadAllocations() - start_; }
-
- private:
-  std::size_t start_;
-};
-
+using rt::AllocationScope;
+using rt::threadAllocations;
 }  // namespace agi::test

@@ -1,6 +1,6 @@
 // Replaces the global allocation functions with counting ones. Linked into a test program, it counts every
 // operator new of that program per thread; malloc itself is left alone.
-#include "tests/support/allocation_counter.hpp"
+#include "rt_tools/allocation_counter.hpp"
 
 #include <cstdlib>
 #include <new>
@@ -24,9 +24,9 @@ void* allocateAligned(std::size_t size, std::align_val_t alignment) {
 
 }  // namespace
 
-namespace agi::test {
+namespace agi::rt {
 std::size_t threadAllocations() { return t_allocations; }
-}  // namespace agi::test
+}  // namespace agi::rt
 
 void* operator new(std::size_t size) { return allocate(size); }
 void* operator new[](std::size_t size) { return allocate(size); }
