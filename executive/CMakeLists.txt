@@ -1,10 +1,15 @@
 # The executive: time, threads and order, the pilot and pipeline, and the `agi` command line.
 add_library(agi_executive_lib STATIC
   pipeline.cpp pilot.cpp moves.cpp executive.cpp mission.cpp mission_reference.cpp track.cpp flight_log.cpp
-  flight.cpp reference_report.cpp)
+  flight.cpp reference_report.cpp rt_thread.cpp rt_loop.cpp)
 target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_controllers agi_bridges agi_sim
                                                agi_references agi_core agi_concurrentqueue Threads::Threads)
 
 add_executable(agi main.cpp)
 target_link_libraries(agi PRIVATE agi_executive_lib)
 target_compile_definitions(agi PRIVATE AGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# moodycamel's queues use std::atomic_thread_fence, which GCC warns ThreadSanitizer cannot model (-Wtsan): the
+# warning is about the library, not our code, and is silenced in the TSan build only.
+if(AGI_SANITIZE STREQUAL "thread")
+  target_compile_options(agi_executive_lib PUBLIC -Wno-tsan)
+endif()

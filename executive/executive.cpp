@@ -1,17 +1,21 @@
 #include "executive/executive.hpp"
 
-#include <cerrno>
+#include <chrono>
 #include <cmath>
-#include <ctime>
+#include <stdexcept>
+#include <thread>
 
 namespace agi {
 namespace {
 
-long long monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
+// Result slot states.
+constexpr std::uint8_t kSlotFree = 0;
+constexpr std::uint8_t kSlotPending = 1;
+constexpr std::uint8_t kSlotDone = 2;
+constexpr std::uint8_t kSlotAbandoned = 3;  // the submitter gave up waiting; the RT thread frees it
+
+// Tasks applied per tick at most: bounds the time a burst of tasks adds to one tick (the rest wait a tick).
+constexpr int kTasksPerTick = 8;
 
 }  // namespace
 
@@ -20,6 +24,21 @@ ExecutiveParams ExecutiveParams::fromParams(const ParamNode& node) {
   p.rate_hz = node.get<double>("rate_hz", p.rate_hz);
   node.require(p.rate_hz >= 10.0 && p.rate_hz <= 10000.0, "rate_hz", "a rate in [10, 10000] Hz");
   p.realtime = node.get<bool>("realtime", p.realtime);
+  p.task_queue_capacity = node.get<int>("task_queue_capacity", p.task_queue_capacity);
+  node.require(p.task_queue_capacity >= 1 && p.task_queue_capacity <= 4096, "task_queue_capacity",
+               "a number of tasks in [1, 4096]");
+  p.telemetry_capacity = node.get<int>("telemetry_capacity", p.telemetry_capacity);
+  node.require(p.telemetry_capacity >= 16 && p.telemetry_capacity <= (1 << 20), "telemetry_capacity",
+               "a number of rows in [16, 1048576]");
+  p.task_timeout = node.get<double>("task_timeout", p.task_timeout);
+  node.require(p.task_timeout > 0.0 && p.task_timeout <= 60.0, "task_timeout", "a time in (0, 60] s");
+  if (node.has("rt")) {
+    const ParamNode rt = node.child("rt");
+    p.rt = RtThreadConfig::fromParams(rt);
+    // The watchdog must not fire between two healthy ticks.
+    rt.require(p.rt.watchdog_timeout_ms == 0.0 || p.rt.watchdog_timeout_ms * 1e-3 > 2.0 / p.rate_hz,
+               "watchdog_timeout_ms", "0, or longer than two periods of rate_hz");
+  }
   node.finish();
   return p;
 }
@@ -27,19 +46,9 @@ ExecutiveParams ExecutiveParams::fromParams(const ParamNode& node) {
 Executive::Executive(ExecutiveParams params, std::unique_ptr<Simulator> simulator, std::unique_ptr<Pilot> pilot)
     : params_(params), simulator_(std::move(simulator)), pilot_(std::move(pilot)), period_(1.0 / params.rate_hz) {}
 
-void Executive::pace() {
-  if (wall_start_ns_ < 0) wall_start_ns_ = monotonicNs();
-  const long long deadline = wall_start_ns_ + std::llround(static_cast<double>(ticks_) * period_ * 1e9);
-  if (monotonicNs() > deadline + std::llround(period_ * 1e9)) ++late_ticks_;
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline / 1000000000LL);
-  ts.tv_nsec = static_cast<long>(deadline % 1000000000LL);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
+Executive::~Executive() { stopRealtime(); }
 
 bool Executive::tick() {
-  if (params_.realtime) pace();
   const double t = time();
   if (simulator_) pilot_->pipeline().estimator().addState(simulator_->state());
   pilot_->tick(t);
@@ -49,6 +58,212 @@ bool Executive::tick() {
     if (simulator_->crashed()) return false;
   }
   return true;
+}
+
+// ---- real-time mode -------------------------------------------------------------------------------------------
+
+const RtSetupReport& Executive::startRealtime(RtLoop::HookFn outer, unsigned outer_divisor) {
+  if (loop_) throw std::logic_error("Executive::startRealtime: the loop runs already");
+  const auto capacity = static_cast<std::size_t>(params_.task_queue_capacity);
+  // Implicit producers (any submitting thread): up to 16 of them get room for `capacity` tasks without allocating.
+  tasks_ = std::make_unique<moodycamel::ConcurrentQueue<TaskRequest>>(capacity, 0, 16);
+  slot_count_ = capacity;
+  slots_ = std::make_unique<ResultSlot[]>(slot_count_);
+  telemetry_ = std::make_unique<SpscRing<TickTelemetry>>(static_cast<std::size_t>(params_.telemetry_capacity));
+  kept_.reserve(64);
+  watchdog_seen_ = watchdog_trips_.load();
+  rt_offset_ = ticks_;  // lockstep ticks before the start: the timeline continues from them
+  publish(ticks_);  // status() is valid before the first tick
+
+  RtLoopParams lp;
+  lp.period_ns = std::llround(period_ * 1e9);
+  lp.thread = params_.rt;
+  lp.outer_divisor = outer_divisor;
+  loop_ = std::make_unique<RtLoop>(
+      lp, [this](std::uint64_t index, std::int64_t) { return rtTick(index); }, std::move(outer),
+      [this] { watchdog_trips_.fetch_add(1, std::memory_order_release); });
+  return loop_->start();
+}
+
+void Executive::stopRealtime() {
+  if (!loop_) return;
+  loop_->stop();
+  std::lock_guard<std::mutex> lock(keeper_mutex_);
+  kept_.clear();
+}
+
+bool Executive::rtTick(std::uint64_t index) {
+  // The timeline index is the clock: after skipped periods the simulator flies over them on the latched command.
+  const std::uint64_t base = rt_offset_ + index;
+  ticks_ = static_cast<unsigned long>(base);
+  const double t = time();
+  if (simulator_ && simulator_->time() + 0.5 * simulator_->params().dt < t) simulator_->advanceTo(t);
+
+  TaskRequest request;
+  for (int n = 0; n < kTasksPerTick && tasks_->try_dequeue(request); ++n) {
+    ResultSlot& slot = slots_[request.slot];
+    slot.verdict = pilot_->apply(request.task, t);
+    request.task.task.reference.reset();  // a copy is kept by the submitter: never the last owner here
+    tasks_applied_.fetch_add(1, std::memory_order_relaxed);
+    std::uint8_t expected = kSlotPending;
+    if (!slot.state.compare_exchange_strong(expected, kSlotDone, std::memory_order_acq_rel))
+      slot.state.store(kSlotFree, std::memory_order_release);  // abandoned by its submitter
+  }
+  const std::uint64_t trips = watchdog_trips_.load(std::memory_order_acquire);
+  if (trips != watchdog_seen_) {
+    watchdog_seen_ = trips;
+    pilot_->forceFailsafe("watchdog: the tick stalled longer than watchdog_timeout_ms");
+    watchdog_failsafes_.fetch_add(1, std::memory_order_relaxed);
+  }
+
+  if (simulator_) pilot_->pipeline().estimator().addState(simulator_->state());
+  pilot_->tick(t);
+  // A trip during this very tick: the failsafe goes out before the simulator moves on.
+  if (const std::uint64_t late = watchdog_trips_.load(std::memory_order_acquire); late != watchdog_seen_) {
+    watchdog_seen_ = late;
+    pilot_->forceFailsafe("watchdog: the tick stalled longer than watchdog_timeout_ms");
+    pilot_->pipeline().sendFailsafe(t);
+    watchdog_failsafes_.fetch_add(1, std::memory_order_relaxed);
+  }
+  ticks_ = static_cast<unsigned long>(base + 1);
+  bool alive = true;
+  if (simulator_) {
+    simulator_->advanceTo(time());
+    alive = !simulator_->crashed();
+  }
+  publish(base);
+  return alive;
+}
+
+void Executive::publish(std::uint64_t index) {
+  if (!telemetry_) return;
+  const ForwardPass& pass = pilot_->lastPass();
+  if (index < ticks_) {  // a tick ran (not the initial snapshot)
+    TickTelemetry row;
+    row.index = index;
+    row.t = static_cast<double>(index) * period_;
+    row.pilot = pilot_->state();
+    if (simulator_) {
+      row.truth = simulator_->state();
+      row.rotor_speeds = simulator_->rotorSpeeds();
+      row.crashed = simulator_->crashed();
+    }
+    row.estimate_p = pass.estimate.p;
+    row.reference = pass.setpoint;
+    row.command = pass.command;
+    telemetry_->tryPush(row);
+  }
+  ExecutiveStatus s;
+  s.t = time();
+  s.ticks = loop_ ? static_cast<unsigned long>(loop_->stats().ticks) : ticks_;
+  s.pilot = pilot_->state();
+  s.failsafe_reason = pilot_->failsafeReason();
+  s.crashed = simulator_ && simulator_->crashed();
+  s.snapshot = pilot_->snapshot(s.t);
+  status_box_.publish(s);
+}
+
+ExecutiveStatus Executive::readStatus() const {
+  ExecutiveStatus s;
+  std::lock_guard<std::mutex> lock(status_read_mutex_);
+  status_box_.read(&s);
+  return s;
+}
+
+ExecutiveStatus Executive::status() const {
+  if (loop_) return readStatus();
+  ExecutiveStatus s;
+  s.t = time();
+  s.ticks = ticks_;
+  s.pilot = pilot_->state();
+  s.failsafe_reason = pilot_->failsafeReason();
+  s.crashed = simulator_ && simulator_->crashed();
+  s.snapshot = pilot_->snapshot(s.t);
+  return s;
+}
+
+void Executive::keep(const std::shared_ptr<const Reference>& reference) {
+  if (!reference) return;
+  std::lock_guard<std::mutex> lock(keeper_mutex_);
+  kept_.push_back(reference);
+}
+
+void Executive::collectKept() {
+  // use_count() == 1: only the keeper holds it, and nobody can take a new copy: release it here, off the RT
+  // thread. The RT thread's last release (an acq_rel decrement) happens before this one, so the free is ordered
+  // after its last use.
+  std::lock_guard<std::mutex> lock(keeper_mutex_);
+  std::erase_if(kept_, [](const std::shared_ptr<const Reference>& r) { return r.use_count() == 1; });
+}
+
+int Executive::acquireSlot() {
+  for (std::size_t i = 0; i < slot_count_; ++i) {
+    std::uint8_t expected = kSlotFree;
+    if (slots_[i].state.compare_exchange_strong(expected, kSlotPending, std::memory_order_acq_rel))
+      return static_cast<int>(i);
+  }
+  return -1;
+}
+
+TaskResult Executive::submit(const Task& task) {
+  if (!loop_) return pilot_->handle(task, time());
+  TaskVerdict refused;
+  refused.type = task.type;
+  collectKept();
+  if (!loop_->running()) {
+    refused.why = TaskRefusal::kNotRunning;
+    return pilot_->describe(refused);
+  }
+  const ExecutiveStatus s = readStatus();
+  refused.state = s.pilot;
+  PreparedTask prepared = pilot_->prepare(task, s.snapshot);
+  keep(prepared.task.reference);
+  const int slot = acquireSlot();
+  if (slot < 0) {  // task_queue_capacity tasks are waiting already: the queue is full in effect
+    task_queue_full_.fetch_add(1, std::memory_order_relaxed);
+    refused.why = TaskRefusal::kTaskQueueFull;
+    return pilot_->describe(refused);
+  }
+  if (!tasks_->try_enqueue(TaskRequest{std::move(prepared), static_cast<std::uint32_t>(slot)})) {
+    task_queue_full_.fetch_add(1, std::memory_order_relaxed);
+    slots_[slot].state.store(kSlotFree, std::memory_order_release);
+    refused.why = TaskRefusal::kTaskQueueFull;
+    return pilot_->describe(refused);
+  }
+  // Poll: the RT thread only stores an atomic, it never wakes anybody (no futex call on the RT path).
+  ResultSlot& r = slots_[slot];
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(params_.task_timeout);
+  for (;;) {
+    if (r.state.load(std::memory_order_acquire) == kSlotDone) {
+      const TaskVerdict v = r.verdict;
+      r.state.store(kSlotFree, std::memory_order_release);
+      return pilot_->describe(v);
+    }
+    if (std::chrono::steady_clock::now() > give_up || !loop_->running()) {
+      std::uint8_t expected = kSlotPending;
+      if (r.state.compare_exchange_strong(expected, kSlotAbandoned, std::memory_order_acq_rel)) {
+        tasks_timed_out_.fetch_add(1, std::memory_order_relaxed);
+        refused.why = loop_->running() ? TaskRefusal::kTimeout : TaskRefusal::kNotRunning;
+        return pilot_->describe(refused);
+      }
+      continue;  // answered just now
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+}
+
+ExecutiveEdgeStats Executive::edgeStats() const {
+  ExecutiveEdgeStats s;
+  s.tasks_applied = tasks_applied_.load(std::memory_order_relaxed);
+  s.task_queue_full = task_queue_full_.load(std::memory_order_relaxed);
+  s.tasks_timed_out = tasks_timed_out_.load(std::memory_order_relaxed);
+  s.telemetry_dropped = telemetry_ ? telemetry_->dropped() : 0;
+  s.watchdog_failsafes = watchdog_failsafes_.load(std::memory_order_relaxed);
+  {
+    std::lock_guard<std::mutex> lock(keeper_mutex_);
+    s.references_kept = kept_.size();
+  }
+  return s;
 }
 
 }  // namespace agi

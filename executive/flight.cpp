@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "executive/mission_reference.hpp"
 
@@ -94,11 +95,20 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path) {
   return f;
 }
 
-FlightSummary Flight::run(const FlightOptions& options) {
+FlightLogRow Flight::logRow(const TickTelemetry& r) {
+  FlightLogRow row;
+  row.t = r.t;
+  row.pilot = r.pilot;
+  row.truth = r.truth;
+  row.estimate_p = r.estimate_p;
+  row.reference = r.reference;
+  row.command = r.command;
+  row.rotor_speeds = r.rotor_speeds;
+  return row;
+}
+
+void Flight::runLockstep(const FlightOptions& options) {
   Executive& ex = *executive_;
-  if (options.realtime) ex.setRealtime(*options.realtime);
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double reference_duration = mission_->reference().duration();
   double next_report = 0.0;
   while (!mission_->done()) {
     mission_->update(ex);
@@ -106,25 +116,80 @@ FlightSummary Flight::run(const FlightOptions& options) {
     const bool alive = ex.tick();
     const Pilot& pilot = ex.pilot();
     const ForwardPass& pass = pilot.lastPass();
-    FlightLogRow row;
-    row.t = ex.time() - ex.period();
-    row.pilot = pilot.state();
     const Simulator& sim = *ex.simulator();
-    row.truth = sim.state();
-    row.estimate_p = pass.estimate.p;
-    row.reference = pass.setpoint;
-    row.command = pass.command;
-    row.rotor_speeds = sim.rotorSpeeds();
-    log_->add(row);
+    TickTelemetry r;
+    r.t = ex.time() - ex.period();
+    r.pilot = pilot.state();
+    r.truth = sim.state();
+    r.estimate_p = pass.estimate.p;
+    r.reference = pass.setpoint;
+    r.command = pass.command;
+    r.rotor_speeds = sim.rotorSpeeds();
+    log_->add(logRow(r));
     if (!alive) mission_->update(ex);  // records the crash
     if (options.progress && ex.time() >= next_report) {
-      std::fprintf(stderr, "[agi fly] t = %6.2f s  pilot %-8s  p = (%6.2f, %6.2f, %5.2f)  |v| = %5.2f m/s\n", ex.time(),
-                   toString(pilot.state()), row.truth.p.x(), row.truth.p.y(), row.truth.p.z(), row.truth.v.norm());
+      progress(r);
       next_report += 2.0;
     }
   }
+}
+
+void Flight::runRealtime(const FlightOptions& options) {
+  // The tick runs on the RT thread; this thread is the non-RT side: it drains telemetry into the log, runs the
+  // mission (tasks go through the executive's queue) and prints progress.
+  Executive& ex = *executive_;
+  const RtSetupReport& report = ex.startRealtime();
+  if (options.progress) std::fprintf(stderr, "[agi fly] %s", report.toText().c_str());
+  double next_report = 0.0;
+  auto drain = [&] {
+    ex.drainTelemetry([&](const TickTelemetry& r) {
+      log_->add(logRow(r));
+      if (options.progress && r.t >= next_report) {
+        progress(r);
+        next_report += 2.0;
+      }
+    });
+  };
+  while (!mission_->done()) {
+    drain();
+    mission_->update(ex);
+    if (!ex.realtimeRunning()) {  // the tick ended the loop: a crash
+      mission_->update(ex);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ex.stopRealtime();
+  drain();
+  if (options.progress) {
+    const RtLoopStats st = ex.loop()->stats();
+    const ExecutiveEdgeStats es = ex.edgeStats();
+    std::fprintf(stderr,
+                 "[agi fly] real-time loop: %llu ticks, %llu overruns, %llu skipped periods, max wake-up latency "
+                 "%.1f us, max compute %.1f us, watchdog trips %llu, task queue full %llu, telemetry dropped %llu\n",
+                 static_cast<unsigned long long>(st.ticks), static_cast<unsigned long long>(st.overruns),
+                 static_cast<unsigned long long>(st.skipped_periods), 1e-3 * static_cast<double>(st.max_latency_ns),
+                 1e-3 * static_cast<double>(st.max_compute_ns), static_cast<unsigned long long>(st.watchdog_trips),
+                 static_cast<unsigned long long>(es.task_queue_full),
+                 static_cast<unsigned long long>(es.telemetry_dropped));
+  }
+}
+
+void Flight::progress(const TickTelemetry& r) const {
+  std::fprintf(stderr, "[agi fly] t = %6.2f s  pilot %-8s  p = (%6.2f, %6.2f, %5.2f)  |v| = %5.2f m/s\n", r.t,
+               toString(r.pilot), r.truth.p.x(), r.truth.p.y(), r.truth.p.z(), r.truth.v.norm());
+}
+
+FlightSummary Flight::run(const FlightOptions& options) {
+  Executive& ex = *executive_;
+  if (options.realtime) ex.setRealtime(*options.realtime);
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (ex.params().realtime) {
+    runRealtime(options);
+  } else {
+    runLockstep(options);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  (void)reference_duration;
   FlightSummary summary = summarise(wall);
 
   const std::string dir = options.out_dir.empty() ? "out/" + name_ : options.out_dir;
@@ -148,7 +213,7 @@ FlightSummary Flight::run(const FlightOptions& options) {
 FlightSummary Flight::summarise(double wall_time_s) const {
   FlightSummary s;
   s.name = name_;
-  s.ticks = executive_->ticks();
+  s.ticks = executive_->status().ticks;
   s.wall_time_s = wall_time_s;
   s.reference_duration_s = mission_->reference().duration();
   const double t0 = mission_->referenceStart();

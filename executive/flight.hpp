@@ -5,7 +5,7 @@
 // Configuration keys (one YAML file; relative paths resolve against the folder of that file):
 //   quadrotor: path of a hardware/quads/*.yaml file
 //   simulator: see modules/sim/README.md
-//   executive: {rate_hz, realtime}
+//   executive: {rate_hz, realtime, rt: {cpu, priority, ...}} (see executive.hpp, rt_thread.hpp)
 //   pilot:     see PilotParams
 //   pipeline:  {estimator, sampler, controller, bridge}, each with its `type:`
 //   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout}
@@ -51,7 +51,8 @@ class Flight {
   /// Loads and validates everything; throws ConfigError naming file, key and value.
   static std::unique_ptr<Flight> fromFile(const std::string& path);
 
-  /// Flies the mission to its end (or failure) and writes the log.
+  /// Flies the mission to its end (or failure) and writes the log. Lockstep by default; with `realtime` the tick
+  /// runs on the real-time loop, paced to wall time, and this thread drains telemetry and runs the mission.
   FlightSummary run(const FlightOptions& options);
 
   Executive& executive() { return *executive_; }
@@ -61,6 +62,10 @@ class Flight {
  private:
   Flight() = default;
   FlightSummary summarise(double wall_time_s) const;
+  void runLockstep(const FlightOptions& options);
+  void runRealtime(const FlightOptions& options);
+  void progress(const TickTelemetry& row) const;
+  static FlightLogRow logRow(const TickTelemetry& row);
 
   std::string name_;
   QuadrotorModel model_;

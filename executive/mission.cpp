@@ -37,21 +37,23 @@ void Mission::submit(Executive& executive, const Task& task, Step next) {
 
 void Mission::update(Executive& executive) {
   if (step_ == Step::kDone) return;
-  const double t = executive.time();
-  const PilotState s = executive.pilot().state();
+  // status(): read directly in lockstep, the newest snapshot of the RT thread in real-time mode.
+  const ExecutiveStatus status = executive.status();
+  const double t = status.t;
+  const PilotState s = status.pilot;
   if (s != last_state_) {
     since_ = t;
     last_state_ = s;
   }
-  if (s == PilotState::kFailsafe) return fail(std::string("pilot entered FAILSAFE: ") + executive.pilot().failsafeReason());
-  if (executive.simulator() && executive.simulator()->crashed()) return fail("the vehicle crashed into the ground");
+  if (s == PilotState::kFailsafe) return fail(std::string("pilot entered FAILSAFE: ") + status.failsafe_reason);
+  if (status.crashed) return fail("the vehicle crashed into the ground");
   if (t > params_.timeout) return fail("mission timeout after " + std::to_string(params_.timeout) + " s");
   const double in_state = t - since_;
 
   switch (step_) {
     case Step::kArm:
       // One tick first, so that the pilot has a state estimate.
-      if (s == PilotState::kOff && executive.ticks() > 0) submit(executive, Task::arm(), Step::kTakeoff);
+      if (s == PilotState::kOff && status.ticks > 0) submit(executive, Task::arm(), Step::kTakeoff);
       break;
     case Step::kTakeoff:
       if (s == PilotState::kArmed && in_state >= 0.2) {

@@ -25,7 +25,8 @@ class Mission {
  public:
   Mission(MissionParams params, std::shared_ptr<const Reference> reference);
 
-  /// Called before every tick: submits the next task when the pilot is ready for it.
+  /// Called before every tick (lockstep), or every few milliseconds by a non-RT thread (real-time mode): submits
+  /// the next task when the pilot is ready for it. Reads only executive.status() and calls executive.submit().
   void update(Executive& executive);
   bool done() const { return step_ == Step::kDone; }
   bool failed() const { return !failure_.empty(); }

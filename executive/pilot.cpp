@@ -1,6 +1,7 @@
 #include "executive/pilot.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "executive/moves.hpp"
 
@@ -108,86 +109,192 @@ Setpoint Pilot::holdPoint(double t) const {
   return s;
 }
 
-std::shared_ptr<const Reference> Pilot::planMove(const Vector3& to, double yaw, double speed, double t) const {
-  const Setpoint from = holdPoint(t);
-  return planRestToRest(model_, from.state.p, yawOf(from.state.q), to, yaw, speed);
+PilotSnapshot Pilot::snapshot(double t) const {
+  PilotSnapshot s;
+  s.t = t;
+  s.state = state_;
+  s.has_estimate = has_estimate_;
+  s.estimate_p = last_estimate_.p;
+  s.estimate_yaw = yawOf(last_estimate_.q);
+  const Setpoint hold = holdPoint(t);
+  s.hold_p = hold.state.p;
+  s.hold_yaw = yawOf(hold.state.q);
+  s.ground_height = ground_height_;
+  return s;
 }
 
-TaskResult Pilot::handle(const Task& task, double t) {
+void Pilot::forceFailsafe(const char* reason) {
+  if (state_ != PilotState::kOff) failsafe(reason);
+}
+
+PreparedTask Pilot::prepare(const Task& task, const PilotSnapshot& snap) const {
+  PreparedTask p;
+  p.task = task;
+  p.planned_in = snap.state;
+  const auto si = static_cast<std::size_t>(snap.state);
+  const auto ti = static_cast<std::size_t>(task.type);
+  // Nothing to plan for a task the state refuses (apply() says why) or one that needs no move.
+  if (!kAllowed[si][ti]) return p;
+  switch (task.type) {
+    case TaskType::kTakeoff: {
+      if (!snap.has_estimate) break;
+      const Vector3 to = snap.estimate_p + Vector3(0.0, 0.0, params_.takeoff_height);
+      p.task.reference =
+          planRestToRest(model_, snap.estimate_p, snap.estimate_yaw, to, snap.estimate_yaw, params_.takeoff_speed);
+      break;
+    }
+    case TaskType::kGoTo: {
+      if (!task.position.allFinite() || !std::isfinite(task.yaw) || !(task.speed >= 0.0)) break;
+      const double speed = task.speed > 0.0 ? task.speed : params_.go_to_speed;
+      p.task.reference = planRestToRest(model_, snap.hold_p, snap.hold_yaw, task.position, task.yaw, speed);
+      break;
+    }
+    case TaskType::kHover: {
+      // Stop where the vehicle is asked to be now, with a short braking move from the estimate.
+      const Vector3 at = snap.state == PilotState::kHover ? snap.hold_p : snap.estimate_p;
+      p.task.reference = planRestToRest(model_, at, snap.estimate_yaw, at, snap.estimate_yaw, params_.go_to_speed);
+      break;
+    }
+    case TaskType::kLand: {
+      const Vector3 from = snap.state == PilotState::kHover ? snap.hold_p : snap.estimate_p;
+      const Vector3 to(from.x(), from.y(), snap.ground_height);
+      p.task.reference = planRestToRest(model_, from, snap.hold_yaw, to, snap.hold_yaw, params_.land_speed);
+      break;
+    }
+    case TaskType::kArm:
+    case TaskType::kFly:
+    case TaskType::kOff: break;
+  }
+  return p;
+}
+
+TaskVerdict Pilot::apply(PreparedTask& prepared, double t) {
+  Task& task = prepared.task;
+  TaskVerdict v;
+  v.type = task.type;
+  v.state = state_;
+  v.planned_in = prepared.planned_in;
+  auto refuse = [&v](TaskRefusal why, double distance = 0.0) {
+    v.why = why;
+    v.distance = distance;
+    return v;
+  };
   const auto si = static_cast<std::size_t>(state_);
   const auto ti = static_cast<std::size_t>(task.type);
-  if (!kAllowed[si][ti]) {
-    return {false, std::string(toString(task.type)) + " refused in " + toString(state_) + ": " + refusalHint(state_)};
-  }
+  if (!kAllowed[si][ti]) return refuse(TaskRefusal::kNotAllowed);
+  const bool planned = task.type == TaskType::kTakeoff || task.type == TaskType::kGoTo ||
+                       task.type == TaskType::kHover || task.type == TaskType::kLand;
+  if (planned && prepared.planned_in != state_) return refuse(TaskRefusal::kStale);
+  // A planned move starts where the vehicle was when it was planned; refuse it if the vehicle has gone on since.
+  auto check_start = [&](const Vector3& now_at) {
+    const double gap = (task.reference->start().state.p - now_at).norm();
+    return gap <= params_.max_start_distance ? -1.0 : gap;
+  };
   switch (task.type) {
     case TaskType::kArm: {
-      if (!has_estimate_) return {false, "arm refused: no state estimate yet"};
+      if (!has_estimate_) return refuse(TaskRefusal::kNoEstimate);
       ground_height_ = last_estimate_.p.z();
       pipeline_->reset();
       pipeline_->references().clear();
       enter(PilotState::kArmed);
-      return {true, ""};
+      break;
     }
     case TaskType::kTakeoff: {
-      if (!has_estimate_) return {false, "takeoff refused: no state estimate"};
-      const Vector3 from = last_estimate_.p;
-      const double yaw = yawOf(last_estimate_.q);
-      const Vector3 to = from + Vector3(0.0, 0.0, params_.takeoff_height);
-      pipeline_->references().replace(planRestToRest(model_, from, yaw, to, yaw, params_.takeoff_speed), t);
+      if (!has_estimate_ || !task.reference) return refuse(TaskRefusal::kNoEstimate);
+      if (const double gap = check_start(last_estimate_.p); gap >= 0.0)
+        return refuse(TaskRefusal::kMovedWhilePlanning, gap);
+      pipeline_->references().replace(std::move(task.reference), t);
       enter(PilotState::kTakeoff);
-      return {true, ""};
+      break;
     }
     case TaskType::kGoTo: {
-      if (!task.position.allFinite() || !std::isfinite(task.yaw) || !(task.speed >= 0.0))
-        return {false, "go_to refused: non-finite target or negative speed"};
-      const double speed = task.speed > 0.0 ? task.speed : params_.go_to_speed;
-      pipeline_->references().replace(planMove(task.position, task.yaw, speed, t), t);
+      if (!task.reference) return refuse(TaskRefusal::kBadTarget);
+      if (const double gap = check_start(holdPoint(t).state.p); gap >= 0.0)
+        return refuse(TaskRefusal::kMovedWhilePlanning, gap);
+      pipeline_->references().replace(std::move(task.reference), t);
       enter(PilotState::kTracking);
-      return {true, ""};
+      break;
     }
     case TaskType::kFly: {
-      if (!task.reference) return {false, "fly refused: no reference given"};
+      if (!task.reference) return refuse(TaskRefusal::kNoReference);
       // In HOVER the reference must start where the vehicle holds; in TRACKING it is appended after the last one.
       const double start_at = state_ == PilotState::kTracking ? pipeline_->references().endTime() : t;
       const Setpoint hold = holdPoint(start_at);
-      const Setpoint first = task.reference->start();
-      const double gap = (first.state.p - hold.state.p).norm();
-      if (!(gap <= params_.max_start_distance)) {
-        return {false, "fly refused: the reference starts " + std::to_string(gap) + " m from where the vehicle holds (" +
-                           "at most " + std::to_string(params_.max_start_distance) + " m): go_to its start first"};
-      }
+      const double gap = (task.reference->start().state.p - hold.state.p).norm();
+      if (!(gap <= params_.max_start_distance)) return refuse(TaskRefusal::kStartTooFar, gap);
       if (state_ == PilotState::kHover) pipeline_->references().clear();
-      if (!pipeline_->references().push(task.reference, t)) return {false, "fly refused: the reference queue is full"};
+      if (!pipeline_->references().push(std::move(task.reference), t)) return refuse(TaskRefusal::kReferenceQueueFull);
       enter(PilotState::kTracking);
-      return {true, ""};
+      break;
     }
     case TaskType::kHover: {
-      // Stop where the vehicle is asked to be now, with a short braking move from the estimate.
-      const Setpoint hold = holdPoint(t);
-      const Vector3 p = state_ == PilotState::kHover ? hold.state.p : last_estimate_.p;
-      pipeline_->references().replace(planRestToRest(model_, p, yawOf(last_estimate_.q), p,
-                                                     yawOf(last_estimate_.q), params_.go_to_speed), t);
+      if (!task.reference) return refuse(TaskRefusal::kNoEstimate);
+      const Vector3 at = state_ == PilotState::kHover ? holdPoint(t).state.p : last_estimate_.p;
+      if (const double gap = check_start(at); gap >= 0.0) return refuse(TaskRefusal::kMovedWhilePlanning, gap);
+      pipeline_->references().replace(std::move(task.reference), t);
       enter(PilotState::kHover);
-      return {true, ""};
+      break;
     }
     case TaskType::kLand: {
-      const Setpoint hold = holdPoint(t);
-      const Vector3 from = state_ == PilotState::kHover ? hold.state.p : last_estimate_.p;
-      const Vector3 to(from.x(), from.y(), ground_height_);
-      const double yaw = yawOf(hold.state.q);
-      pipeline_->references().replace(planRestToRest(model_, from, yaw, to, yaw, params_.land_speed), t);
+      if (!task.reference) return refuse(TaskRefusal::kNoEstimate);
+      const Vector3 from = state_ == PilotState::kHover ? holdPoint(t).state.p : last_estimate_.p;
+      if (const double gap = check_start(from); gap >= 0.0) return refuse(TaskRefusal::kMovedWhilePlanning, gap);
+      pipeline_->references().replace(std::move(task.reference), t);
       landed_since_ = -1.0;
       enter(PilotState::kLand);
-      return {true, ""};
+      break;
     }
     case TaskType::kOff: {
       pipeline_->references().clear();
       failsafe_reason_ = "";
       enter(PilotState::kOff);
-      return {true, ""};
+      break;
     }
   }
-  return {false, "unknown task"};
+  v.accepted = true;
+  v.state = state_;
+  return v;
+}
+
+TaskResult Pilot::describe(const TaskVerdict& v) const {
+  if (v.accepted) return {true, ""};
+  const std::string type = toString(v.type);
+  std::ostringstream os;
+  switch (v.why) {
+    case TaskRefusal::kNone:
+    case TaskRefusal::kNotAllowed:
+      os << type << " refused in " << toString(v.state) << ": " << refusalHint(v.state);
+      break;
+    case TaskRefusal::kNoEstimate:
+      os << type << " refused: no state estimate" << (v.type == TaskType::kArm ? " yet" : "");
+      break;
+    case TaskRefusal::kBadTarget: os << "go_to refused: non-finite target or negative speed"; break;
+    case TaskRefusal::kNoReference: os << "fly refused: no reference given"; break;
+    case TaskRefusal::kStartTooFar:
+      os << "fly refused: the reference starts " << v.distance << " m from where the vehicle holds (at most "
+         << params_.max_start_distance << " m): go_to its start first";
+      break;
+    case TaskRefusal::kReferenceQueueFull: os << "fly refused: the reference queue is full"; break;
+    case TaskRefusal::kStale:
+      os << type << " refused: the pilot went from " << toString(v.planned_in) << " to " << toString(v.state)
+         << " while the move was planned: submit again";
+      break;
+    case TaskRefusal::kMovedWhilePlanning:
+      os << type << " refused: the vehicle moved " << v.distance << " m while the move was planned (at most "
+         << params_.max_start_distance << " m): submit again";
+      break;
+    case TaskRefusal::kTaskQueueFull: os << type << " refused: the executive's task queue is full"; break;
+    case TaskRefusal::kTimeout:
+      os << type << ": no answer from the real-time loop in time (the task may still be applied)";
+      break;
+    case TaskRefusal::kNotRunning: os << type << " refused: the real-time loop is not running"; break;
+  }
+  return {false, os.str()};
+}
+
+TaskResult Pilot::handle(const Task& task, double t) {
+  PreparedTask p = prepare(task, snapshot(t));
+  return describe(apply(p, t));
 }
 
 void Pilot::tick(double t) {
