@@ -5,8 +5,10 @@ add_library(agi_executive_lib STATIC
 target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_controllers agi_bridges agi_sim
                                                agi_references agi_core agi_concurrentqueue Threads::Threads)
 
-add_executable(agi main.cpp)
-target_link_libraries(agi PRIVATE agi_executive_lib)
+# rt_bench counts the RT thread's allocations: the agi program links the counting operator new (one thread-local
+# increment per allocation).
+add_executable(agi main.cpp rt_bench.cpp)
+target_link_libraries(agi PRIVATE agi_executive_lib agi_rt_tools agi_allocation_counter)
 target_compile_definitions(agi PRIVATE AGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # moodycamel's queues use std::atomic_thread_fence, which GCC warns ThreadSanitizer cannot model (-Wtsan): the
 # warning is about the library, not our code, and is silenced in the TSan build only.

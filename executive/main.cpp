@@ -11,6 +11,8 @@
 
 #include "executive/flight.hpp"
 #include "executive/reference_report.hpp"
+#include "executive/rt_bench.hpp"
+#include "rt_tools/rt_check.hpp"
 #include "modules/references/sampled_reference.hpp"
 #include "modules/references/trajectory_csv.hpp"
 #include "modules/core/params.hpp"
@@ -130,6 +132,64 @@ int runPlan(const std::vector<std::string>& args) {
   return 0;
 }
 
+int runRtCheck(const std::vector<std::string>& args) {
+  agi::rt::RtCheckOptions options;
+  bool json = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--json") {
+      json = true;
+    } else if (args[i] == "--cpu" && i + 1 < args.size()) {
+      options.cpu = std::stoi(args[++i]);
+    } else if (args[i] == "--priority" && i + 1 < args.size()) {
+      options.priority = std::stoi(args[++i]);
+    } else {
+      std::fprintf(stderr, "agi rt-check: unexpected argument '%s' (options: --cpu N, --priority P, --json)\n",
+                   args[i].c_str());
+      return 2;
+    }
+  }
+  const agi::rt::RtCheckReport report = agi::rt::runRtCheck(options);
+  std::printf("%s", report.toText().c_str());
+  if (json) std::printf("%s\n", report.toJson().c_str());
+  return 0;
+}
+
+int runRtBenchCommand(const std::vector<std::string>& args) {
+  agi::RtBenchOptions o;
+  o.source_dir = AGI_SOURCE_DIR;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const bool has_value = i + 1 < args.size();
+    if (a == "--json") {
+      o.json = true;
+    } else if (a == "--load") {
+      o.load = true;
+    } else if (a == "--rate" && has_value) {
+      o.rate_hz = std::stod(args[++i]);
+    } else if (a == "--duration" && has_value) {
+      o.duration_s = std::stod(args[++i]);
+    } else if (a == "--windows" && has_value) {
+      o.windows = std::stoi(args[++i]);
+    } else if (a == "--cpu" && has_value) {
+      o.cpu = std::stoi(args[++i]);
+    } else if (a == "--priority" && has_value) {
+      o.priority = std::stoi(args[++i]);
+    } else if (a == "--out" && has_value) {
+      o.out_dir = args[++i];
+    } else {
+      std::fprintf(stderr, "agi rt-bench: unexpected argument '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  if (!(o.rate_hz >= 10.0 && o.rate_hz <= 10000.0) || !(o.duration_s >= 1.0) || o.windows < 1 ||
+      o.priority < 1 || o.priority > 99 || o.duration_s / o.windows < 1.0) {
+    std::fprintf(stderr, "agi rt-bench: expected --rate in [10, 10000] Hz, --duration >= 1 s, --windows >= 1 with "
+                         "at least 1 s each, --priority in [1, 99]\n");
+    return 2;
+  }
+  return agi::runRtBench(o);
+}
+
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
 struct Subcommand {
@@ -138,12 +198,17 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 4> kSubcommands{{
+const std::array<Subcommand, 6> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR]: a simulated flight through the executive",
      &runFly},
     {"plan", "plan CONFIG [--csv FILE] [--dt S]: what the configuration's reference asks of the vehicle; write it as CSV",
      &runPlan},
     {"check", "check CONFIG...: load and validate configurations without flying", &runCheck},
+    {"rt-check", "rt-check [--cpu N] [--priority P] [--json]: is this machine ready for real-time flight, and what to change",
+     &runRtCheck},
+    {"rt-bench", "rt-bench [--rate HZ] [--duration S] [--windows N] [--cpu N] [--priority P] [--load] [--json] [--out DIR]: "
+                 "executive wake-up latency against cyclictest in the same run",
+     &runRtBenchCommand},
     {"help", "help: this text", &runHelp},
 }};
 
