@@ -23,6 +23,12 @@ ExecutiveParams ExecutiveParams::fromParams(const ParamNode& node) {
   ExecutiveParams p;
   p.rate_hz = node.get<double>("rate_hz", p.rate_hz);
   node.require(p.rate_hz >= 10.0 && p.rate_hz <= 10000.0, "rate_hz", "a rate in [10, 10000] Hz");
+  p.outer_rate_hz = node.get<double>("outer_rate_hz", p.outer_rate_hz);
+  if (p.outer_rate_hz != 0.0) {
+    const double k = p.rate_hz / p.outer_rate_hz;
+    node.require(p.outer_rate_hz > 0.0 && k >= 1.0 && std::abs(k - std::round(k)) < 1e-9 && k <= 100.0,
+                 "outer_rate_hz", "0 (every tick), or rate_hz divided by a whole number in [1, 100]");
+  }
   p.realtime = node.get<bool>("realtime", p.realtime);
   p.task_queue_capacity = node.get<int>("task_queue_capacity", p.task_queue_capacity);
   node.require(p.task_queue_capacity >= 1 && p.task_queue_capacity <= 4096, "task_queue_capacity",
@@ -51,7 +57,7 @@ Executive::~Executive() { stopRealtime(); }
 bool Executive::tick() {
   const double t = time();
   if (simulator_) pilot_->pipeline().estimator().addState(simulator_->state());
-  pilot_->tick(t);
+  pilot_->tick(t, ticks_ % params_.outerDivisor() == 0);
   ++ticks_;
   if (simulator_) {
     simulator_->advanceTo(time());
@@ -117,7 +123,7 @@ bool Executive::rtTick(std::uint64_t index) {
   }
 
   if (simulator_) pilot_->pipeline().estimator().addState(simulator_->state());
-  pilot_->tick(t);
+  pilot_->tick(t, base % params_.outerDivisor() == 0);
   // A trip during this very tick: the failsafe goes out before the simulator moves on.
   if (const std::uint64_t late = watchdog_trips_.load(std::memory_order_acquire); late != watchdog_seen_) {
     watchdog_seen_ = late;

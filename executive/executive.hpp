@@ -27,6 +27,7 @@
 // After startRealtime() only the loop thread may touch pilot(), simulator() and tick(); others use the edges.
 #include <atomic>
 #include <cstdint>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -49,6 +50,8 @@ namespace agi {
 ///   rt: {...}                    # RtThreadConfig (rt_thread.hpp)
 struct ExecutiveParams {
   double rate_hz{500.0};
+  /// Rate of the sampler and outer controller [Hz]; 0: every tick. rate_hz must be a whole multiple of it.
+  double outer_rate_hz{0.0};
   bool realtime{false};
   int task_queue_capacity{64};
   int telemetry_capacity{4096};
@@ -56,6 +59,10 @@ struct ExecutiveParams {
   RtThreadConfig rt;
 
   static ExecutiveParams fromParams(const ParamNode& node);
+  /// Ticks per outer tick (1 when outer_rate_hz is 0).
+  unsigned outerDivisor() const {
+    return outer_rate_hz > 0.0 ? static_cast<unsigned>(std::lround(rate_hz / outer_rate_hz)) : 1u;
+  }
 };
 
 /// What other threads may know of the tick (real-time mode: the newest snapshot; lockstep: read directly).

@@ -297,7 +297,7 @@ TaskResult Pilot::handle(const Task& task, double t) {
   return describe(apply(p, t));
 }
 
-void Pilot::tick(double t) {
+void Pilot::tick(double t, bool outer_tick) {
   pass_ = ForwardPass{};
   pass_.estimate_status = pipeline_->estimate(t, &pass_.estimate);
   const bool estimate_ok = usable(pass_.estimate_status) && pass_.estimate.valid();
@@ -346,7 +346,7 @@ void Pilot::tick(double t) {
     case PilotState::kHover:
     case PilotState::kTracking:
     case PilotState::kLand:
-      pipeline_->control(t, pass_.estimate, &pass_);
+      pipeline_->control(t, pass_.estimate, &pass_, outer_tick);
       if (!usable(pass_.control_status)) {
         failsafe("controller produced no usable command");
       } else if (!usable(pass_.bridge_status)) {

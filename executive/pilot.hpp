@@ -150,7 +150,7 @@ class Pilot {
   /// RT-safe: enters FAILSAFE with `reason` (a string literal) unless OFF (the motors are off already).
   void forceFailsafe(const char* reason);
   /// One forward pass at time t: estimate, automatic transitions, sampler, controller, bridge.
-  void tick(double t);
+  void tick(double t, bool outer_tick = true);
 
   PilotState state() const { return state_; }
   const ForwardPass& lastPass() const { return pass_; }

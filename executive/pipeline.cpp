@@ -30,8 +30,18 @@ std::unique_ptr<Pipeline> Pipeline::fromParams(const ParamNode& node, const Quad
                                     std::move(bridge));
 }
 
-void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass) {
+void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, bool outer_tick) {
   pass->estimate = estimate;
+  if (!outer_tick && has_last_outer_) {
+    pass->sample_status = last_outer_.sample_status;
+    pass->control_status = last_outer_.control_status;
+    pass->setpoint = last_outer_.setpoint;
+    pass->command = last_outer_.command;
+    pass->command.t = t;
+    pass->bridge_status = bridge_->send(pass->command);
+    return;
+  }
+  has_last_outer_ = false;
   pass->sample_status = sampler_->sample(references_, estimate, t, controller_->horizon(), &horizon_);
   if (!usable(pass->sample_status)) {
     pass->control_status = Status::kNotReady;
@@ -44,10 +54,13 @@ void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass) {
     return;
   }
   pass->command.t = t;
+  last_outer_ = *pass;
+  has_last_outer_ = true;
   pass->bridge_status = bridge_->send(pass->command);
 }
 
 void Pipeline::reset() {
+  has_last_outer_ = false;
   controller_->reset();
   sampler_->reset();
 }

@@ -40,8 +40,10 @@ class Pipeline {
 
   /// Estimate only (the pilot looks at the state before deciding whether to control).
   Status estimate(double t, QuadState* state) { return estimator_->estimate(t, state); }
-  /// Sampler, controller and bridge for time t on `estimate`; fills `pass`.
-  void control(double t, const QuadState& estimate, ForwardPass* pass);
+  /// Sampler, controller and bridge for time t on `estimate`; fills `pass`. Multi-rate: on a tick that is not an
+  /// outer tick the sampler and the outer controller do not run; the last outer command is re-stamped and sent
+  /// (an inner controller, when the pipeline has one, will run every tick on it).
+  void control(double t, const QuadState& estimate, ForwardPass* pass, bool outer_tick = true);
   /// Sends `command` through the bridge (idle or off commands decided by the pilot).
   Status send(const Command& command) { return bridge_->send(command); }
   Status sendFailsafe(double t) { return bridge_->sendFailsafe(t); }
@@ -61,6 +63,8 @@ class Pipeline {
   std::unique_ptr<Bridge> bridge_;
   ReferenceQueue references_;
   SetpointHorizon horizon_;
+  ForwardPass last_outer_;       ///< the last outer tick's result (held between outer ticks)
+  bool has_last_outer_{false};
 };
 
 }  // namespace agi

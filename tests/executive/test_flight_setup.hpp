@@ -10,7 +10,7 @@ namespace agi::test {
 
 inline std::string sourceDir() {
   const char* dir = std::getenv("AGI_SOURCE_DIR");
-  return dir ? dir : ".";
+  return dir ? dir : AGI_SOURCE_DIR_DEFAULT;
 }
 
 /// Executive on configs/common/{simulator,geometric_pipeline}.yaml with the vehicle resting at `start`.

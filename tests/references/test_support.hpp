@@ -16,7 +16,7 @@ inline std::size_t allocationCount() { return threadAllocations(); }
 
 inline std::string sourceDir() {
   const char* dir = std::getenv("AGI_SOURCE_DIR");
-  return dir ? std::string(dir) : std::string(".");
+  return dir ? std::string(dir) : std::string(AGI_SOURCE_DIR_DEFAULT);
 }
 
 inline const QuadrotorModel& kingfisher() {
