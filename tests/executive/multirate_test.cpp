@@ -7,18 +7,10 @@ namespace agi {
 namespace {
 
 std::unique_ptr<Executive> makeMultiRate(double rate_hz, double outer_rate_hz) {
-  const std::string root = test::sourceDir();
-  const QuadrotorModel model = QuadrotorModel::fromFile(root + "/hardware/quads/kingfisher.yaml");
-  auto sim = std::make_unique<Simulator>(
-      Simulator::fromParams(ParamNode::fromFile(root + "/configs/common/simulator.yaml"), model));
-  sim->reset(QuadState::hoverAt(Vector3::Zero()));
-  auto pipeline =
-      Pipeline::fromParams(ParamNode::fromFile(root + "/configs/common/geometric_pipeline.yaml"), model, sim.get());
   ExecutiveParams params;
   params.rate_hz = rate_hz;
   params.outer_rate_hz = outer_rate_hz;
-  return std::make_unique<Executive>(params, std::move(sim),
-                                     std::make_unique<Pilot>(PilotParams{}, model, std::move(pipeline)));
+  return test::makeExecutive(params);
 }
 
 TEST(MultiRate, OuterControllerRunsEveryFifthTickAndTheCommandIsHeldBetween) {

@@ -60,18 +60,7 @@ bool waitFor(Executive& ex, PilotState s, double seconds) {
   return ex.status().pilot == s;
 }
 
-/// The set-up of test::makeExecutive with other executive parameters.
-std::unique_ptr<Executive> makeExecutive(const ExecutiveParams& params, const Vector3& start = Vector3::Zero()) {
-  const std::string root = test::sourceDir();
-  const QuadrotorModel model = QuadrotorModel::fromFile(root + "/hardware/quads/kingfisher.yaml");
-  auto sim = std::make_unique<Simulator>(
-      Simulator::fromParams(ParamNode::fromFile(root + "/configs/common/simulator.yaml"), model));
-  sim->reset(QuadState::hoverAt(start));
-  auto pipeline =
-      Pipeline::fromParams(ParamNode::fromFile(root + "/configs/common/geometric_pipeline.yaml"), model, sim.get());
-  return std::make_unique<Executive>(params, std::move(sim),
-                                     std::make_unique<Pilot>(PilotParams{}, model, std::move(pipeline)));
-}
+using test::makeExecutive;
 
 TEST(MutexCounter, CountsTheLocksOfThisThread) {
   std::mutex m;

@@ -14,8 +14,7 @@ inline std::string sourceDir() {
 }
 
 /// Executive on configs/common/{simulator,geometric_pipeline}.yaml with the vehicle resting at `start`.
-inline std::unique_ptr<Executive> makeExecutive(const Vector3& start = Vector3(0.0, 0.0, 0.0),
-                                                double rate_hz = 500.0) {
+inline std::unique_ptr<Executive> makeExecutive(const ExecutiveParams& params, const Vector3& start = Vector3::Zero()) {
   const std::string root = sourceDir();
   const QuadrotorModel model = QuadrotorModel::fromFile(root + "/hardware/quads/kingfisher.yaml");
   auto sim = std::make_unique<Simulator>(
@@ -23,10 +22,15 @@ inline std::unique_ptr<Executive> makeExecutive(const Vector3& start = Vector3(0
   sim->reset(QuadState::hoverAt(start));
   auto pipeline =
       Pipeline::fromParams(ParamNode::fromFile(root + "/configs/common/geometric_pipeline.yaml"), model, sim.get());
-  auto pilot = std::make_unique<Pilot>(PilotParams{}, model, std::move(pipeline));
+  return std::make_unique<Executive>(params, std::move(sim),
+                                     std::make_unique<Pilot>(PilotParams{}, model, std::move(pipeline)));
+}
+
+/// The same at a tick rate, other parameters defaulted.
+inline std::unique_ptr<Executive> makeExecutive(const Vector3& start = Vector3::Zero(), double rate_hz = 500.0) {
   ExecutiveParams params;
   params.rate_hz = rate_hz;
-  return std::make_unique<Executive>(params, std::move(sim), std::move(pilot));
+  return makeExecutive(params, start);
 }
 
 /// Ticks until the pilot is in `state` (true) or `timeout` seconds of simulated time passed (false).
