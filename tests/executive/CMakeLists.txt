@@ -11,3 +11,20 @@ agi_add_test(NAME rt_loop_test SOURCES rt_loop_test.cpp LIBS agi_executive_lib)
 # replaced program-wide).
 agi_add_test(NAME rt_executive_test SOURCES rt_executive_test.cpp
              LIBS agi_executive_lib agi_test_allocation_counter ${CMAKE_DL_LIBS})
+
+# The command line as a user runs it.
+add_test(NAME Agi.FlyRaceCompletes
+         COMMAND agi fly configs/race.yaml --json --quiet --no-plot --out ${CMAKE_BINARY_DIR}/test_out/race
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Agi.FlyRaceCompletes PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\": true" TIMEOUT 120)
+add_test(NAME Agi.BadConfigurationNamesFileAndKey
+         COMMAND agi fly tests/executive/data/bad_rate.yaml --quiet --no-plot
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Agi.BadConfigurationNamesFileAndKey PROPERTIES
+                     PASS_REGULAR_EXPRESSION "bad_rate.yaml:[0-9]+: key 'executive.rate_hz' = '5'" TIMEOUT 60)
+add_test(NAME Agi.RtBenchShortRunHasNoAllocationsInTheLoop
+         COMMAND agi rt-bench --rate 1000 --duration 2 --windows 1 --json
+                 --out ${CMAKE_BINARY_DIR}/test_out/rt_bench
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Agi.RtBenchShortRunHasNoAllocationsInTheLoop PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"allocations_in_loop\": 0," TIMEOUT 120 RUN_SERIAL TRUE)
