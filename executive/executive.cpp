@@ -109,6 +109,7 @@ bool Executive::rtTick(std::uint64_t index) {
   for (int n = 0; n < kTasksPerTick && tasks_->try_dequeue(request); ++n) {
     ResultSlot& slot = slots_[request.slot];
     slot.verdict = pilot_->apply(request.task, t);
+    slot.applied_index = base;
     request.task.task.reference.reset();  // a copy is kept by the submitter: never the last owner here
     tasks_applied_.fetch_add(1, std::memory_order_relaxed);
     std::uint8_t expected = kSlotPending;
@@ -242,7 +243,14 @@ TaskResult Executive::submit(const Task& task) {
   for (;;) {
     if (r.state.load(std::memory_order_acquire) == kSlotDone) {
       const TaskVerdict v = r.verdict;
+      const double applied_end = static_cast<double>(r.applied_index + 1) * period_;
       r.state.store(kSlotFree, std::memory_order_release);
+      // Return only once the snapshot of the tick that applied the task is out, so that the caller's next
+      // submit() is planned from the state this task produced (arm, then takeoff, from one thread).
+      while (readStatus().t < applied_end - 0.5 * period_ && loop_->running() &&
+             std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+      }
       return pilot_->describe(v);
     }
     if (std::chrono::steady_clock::now() > give_up || !loop_->running()) {

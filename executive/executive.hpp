@@ -156,6 +156,7 @@ class Executive {
   struct ResultSlot {
     std::atomic<std::uint8_t> state{0};
     TaskVerdict verdict;
+    std::uint64_t applied_index{0};  ///< the tick that applied the task (written before state)
   };
 
   bool rtTick(std::uint64_t index);
