@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rt_tools/trace/tracer.hpp"
+
 namespace agi {
 namespace {
 
@@ -64,27 +66,43 @@ void Executive::feedEstimators() {
   // The ground truth goes to every estimator (feedthrough and mock VIO use it; EKFs ignore it and fuse only the
   // simulated sensors below).
   pilot_->addState(simulator_->state());
+  vehicle_trace_.sampleIn(trace::SampleKind::kState, simulator_->state().t);
   if (!sensors_) return;
   sensors_->drain([this](const auto& sample) {
     using T = std::decay_t<decltype(sample)>;
     if constexpr (std::is_same_v<T, ImuSample>) {
       pilot_->addImu(sample);
+      vehicle_trace_.sampleIn(trace::SampleKind::kImu, sample.t);
     } else if constexpr (std::is_same_v<T, Pose>) {
       pilot_->addPose(sample);
+      vehicle_trace_.sampleIn(trace::SampleKind::kPose, sample.t);
     } else if constexpr (std::is_same_v<T, RotorSpeedSample>) {
       pilot_->addRotorSpeeds(sample);
+      vehicle_trace_.sampleIn(trace::SampleKind::kRotorSpeeds, sample.t);
     }  // battery samples: no estimator reads them yet (the telemetry will)
   });
 }
 
+void Executive::forwardPass(std::uint64_t index, double t) {
+  const std::uint64_t id = index + 1;
+  trace::point(trace::Event::kTickBegin, id, trace::simNs(t));
+  feedEstimators();  // every estimator: primary and backup
+  pilot_->tick(t, index % params_.outerDivisor() == 0, id);
+  vehicle_trace_.commandSent(pilot_->lastPass().command);
+  trace::point(trace::Event::kTickEnd, id, trace::simNs(t));
+}
+
 bool Executive::advanceSimulator(double t) {
   if (!simulator_) return true;
-  if (!sensors_) {
+  const bool traced = trace::active();
+  if (!sensors_ && !traced) {
     simulator_->advanceTo(t);
   } else {
     while (simulator_->time() + 0.5 * simulator_->params().dt < t) {
+      const double t0 = simulator_->time();
       if (simulator_->step() == Status::kFailed) break;
-      sensors_->step(*simulator_);
+      if (sensors_) sensors_->step(*simulator_);
+      if (traced) vehicle_trace_.afterStep(*simulator_, t0);
     }
   }
   return !simulator_->crashed();
@@ -92,8 +110,7 @@ bool Executive::advanceSimulator(double t) {
 
 bool Executive::tick() {
   const double t = time();
-  feedEstimators();  // every estimator: primary and backup
-  pilot_->tick(t, ticks_ % params_.outerDivisor() == 0);
+  forwardPass(ticks_, t);
   ++ticks_;
   return advanceSimulator(time());
 }
@@ -155,8 +172,7 @@ bool Executive::rtTick(std::uint64_t index) {
     watchdog_failsafes_.fetch_add(1, std::memory_order_relaxed);
   }
 
-  feedEstimators();  // every estimator: primary and backup
-  pilot_->tick(t, base % params_.outerDivisor() == 0);
+  forwardPass(base, t);
   // A trip during this very tick: the failsafe goes out before the simulator moves on.
   if (const std::uint64_t late = watchdog_trips_.load(std::memory_order_acquire); late != watchdog_seen_) {
     watchdog_seen_ = late;

@@ -39,6 +39,7 @@
 #include "executive/pilot.hpp"
 #include "executive/rt_loop.hpp"
 #include "executive/rt_queues.hpp"
+#include "executive/vehicle_trace.hpp"
 #include "modules/sim/sensors/sensor_suite.hpp"
 #include "modules/sim/simulator.hpp"
 
@@ -191,6 +192,9 @@ class Executive {
   bool advanceSimulator(double t);
   /// Ground truth (addState) and the sensor samples delivered by now, to every estimator.
   void feedEstimators();
+  /// The pilot's forward pass of tick `index` (command id index + 1), traced.
+  void forwardPass(std::uint64_t index, double t);
+  VehicleTrace vehicle_trace_;  ///< sensor-in, low-level controller and thrust tracepoints
   std::unique_ptr<Pilot> pilot_;
   double period_;
   unsigned long ticks_{0};  // the ticking thread's (lockstep caller, or the loop thread)

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "executive/moves.hpp"
+#include "rt_tools/trace/tracer.hpp"
 
 namespace agi {
 
@@ -96,6 +97,7 @@ Pilot::Pilot(PilotParams params, QuadrotorModel model, std::unique_ptr<Pipeline>
              std::unique_ptr<Pipeline> backup, std::optional<GuardParams> guard)
     : params_(params), model_(std::move(model)), primary_(std::move(pipeline)), backup_(std::move(backup)) {
   if (!primary_) throw std::invalid_argument("Pilot: no pipeline");
+  if (backup_) backup_->setTraceLane(1);
   if (guard) {
     if (guard->watch == PipelineId::kBackup && !backup_)
       throw std::invalid_argument("Pilot: the guard watches the backup estimate but there is no backup pipeline");
@@ -151,6 +153,7 @@ void Pilot::switchTo(PipelineId to, double t, const QuadState& at) {
 }
 
 void Pilot::tripGuard(double t, const GuardVerdict& verdict) {
+  trace::point(trace::Event::kGuardTrip, command_id_, trace::simNs(t), static_cast<std::uint32_t>(verdict.trip));
   guard_trip_ = verdict.trip;
   guard_reason_ = verdict.reason;
   if (!backup_) return failsafe(verdict.reason);
@@ -159,7 +162,10 @@ void Pilot::tripGuard(double t, const GuardVerdict& verdict) {
 }
 
 void Pilot::enter(PilotState next) {
-  if (next != state_) ++transitions_;
+  if (next != state_) {
+    ++transitions_;
+    trace::point(trace::Event::kPilotState, command_id_, 0, static_cast<std::uint32_t>(next));
+  }
   state_ = next;
 }
 
@@ -425,8 +431,11 @@ TaskResult Pilot::handle(const Task& task, double t) {
   return describe(apply(p, t));
 }
 
-void Pilot::tick(double t, bool outer_tick) {
+void Pilot::tick(double t, bool outer_tick, std::uint64_t command_id) {
   pass_ = ForwardPass{};
+  command_id_ = command_id;
+  primary_->beginTick(command_id);
+  if (backup_) backup_->beginTick(command_id);
   // Both estimators run every tick: the backup stays warm and is the guard's alternative estimate.
   const Status primary_status = primary_->estimate(t, &primary_estimate_);
   primary_ok_ = usable(primary_status) && primary_estimate_.valid();
@@ -439,7 +448,9 @@ void Pilot::tick(double t, bool outer_tick) {
   // The guard watches while the primary flies; a trip hands this very tick to the backup.
   if (guard_ && flying() && active_ == PipelineId::kPrimary) {
     const bool watch_backup = guard_->params().watch == PipelineId::kBackup;
+    trace::point(trace::Event::kGuardBegin, command_id, trace::simNs(t));
     const GuardVerdict v = guard_->check(t, primary_ok_, watch_backup ? backup_ok_ : primary_ok_, watchedEstimate());
+    trace::point(trace::Event::kGuardEnd, command_id, trace::simNs(t));
     if (v.tripped()) tripGuard(t, v);
   }
 
@@ -525,6 +536,7 @@ void Pilot::tick(double t, bool outer_tick) {
       pass_.bridge_status = flown.sendFailsafe(t);
       break;
   }
+  pass_.command.id = command_id;
   if (state_ != PilotState::kFailsafe) last_command_ = pass_.command;
   // Model-based estimators propagate with what was sent (both pipelines: the backup stays warm).
   if (pass_.command.valid()) {

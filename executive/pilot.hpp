@@ -201,7 +201,8 @@ class Pilot {
   void addPose(const Pose& pose);
   void addRotorSpeeds(const RotorSpeedSample& speeds);
   /// One forward pass at time t: estimates, guard, automatic transitions, sampler, controller, bridge.
-  void tick(double t, bool outer_tick = true);
+  /// `command_id` is stamped on the command it sends (Command::id) and on its trace events (0: none).
+  void tick(double t, bool outer_tick = true, std::uint64_t command_id = 0);
 
   PilotState state() const { return state_; }
   const ForwardPass& lastPass() const { return pass_; }
@@ -263,6 +264,7 @@ class Pilot {
   bool has_estimate_{false};
   double ground_height_{0.0};
   double landed_since_{-1.0};
+  std::uint64_t command_id_{0};  ///< this tick's (traces)
   const char* failsafe_reason_{""};
   unsigned transitions_{0};
 };

@@ -5,14 +5,14 @@
 #include "modules/controllers/inner/inner_controller_registry.hpp"
 #include "modules/estimators/estimator_registry.hpp"
 #include "modules/samplers/sampler_registry.hpp"
+#include "rt_tools/trace/tracer.hpp"
 
 namespace agi {
 
 namespace {
 
-std::int64_t nsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
-}
+// The stamps that time the controllers are the trace's stamps too (one clock read per edge).
+std::int64_t monotonicNow() { return trace::monotonicNs(); }
 
 }  // namespace
 
@@ -54,6 +54,20 @@ std::unique_ptr<Pipeline> Pipeline::fromParams(const ParamNode& node, const Quad
                                     std::move(bridge), std::move(inner));
 }
 
+Status Pipeline::estimate(double t, QuadState* state) {
+  trace::point(trace::Event::kEstimateBegin, command_id_, trace::simNs(t), trace_lane_);
+  const Status s = estimator_->estimate(t, state);
+  trace::point(trace::Event::kEstimateEnd, command_id_, trace::simNs(t), trace_lane_);
+  return s;
+}
+
+Status Pipeline::send(const Command& command) {
+  Command stamped = command;
+  stamped.id = command_id_;
+  trace::point(trace::Event::kBridgeSend, command_id_, trace::simNs(command.t), static_cast<std::uint32_t>(command.mode));
+  return bridge_->send(stamped);
+}
+
 void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, bool outer_tick) {
   pass->estimate = estimate;
   pass->outer_ran = false;
@@ -68,7 +82,9 @@ void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, b
   } else {
     has_last_outer_ = false;
     pass->outer_ran = true;
+    trace::point(trace::Event::kSamplerBegin, command_id_, trace::simNs(t), trace_lane_);
     pass->sample_status = sampler_->sample(references_, estimate, t, controller_->horizon(), &horizon_);
+    trace::point(trace::Event::kSamplerEnd, command_id_, trace::simNs(t), trace_lane_);
     if (!usable(pass->sample_status)) {
       pass->control_status = Status::kNotReady;
       return;
@@ -77,9 +93,12 @@ void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, b
     // The outer controller sees the inner controller's estimate of the external force as known (f_d).
     QuadState outer_state = estimate;
     outer_state.fd += disturbance_force_;
-    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t start = monotonicNow();
     pass->control_status = controller_->compute(outer_state, horizon_, &pass->outer_command);
-    pass->outer_ns = nsSince(start);
+    const std::int64_t end = monotonicNow();
+    pass->outer_ns = end - start;
+    trace::pointAt(start, trace::Event::kOuterBegin, command_id_, trace::simNs(t), trace_lane_);
+    trace::pointAt(end, trace::Event::kOuterEnd, command_id_, trace::simNs(t), trace_lane_);
     outer_times_.record(pass->outer_ns);
     if (!usable(pass->control_status) || !pass->outer_command.valid()) {
       if (usable(pass->control_status)) pass->control_status = Status::kFailed;
@@ -90,9 +109,12 @@ void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, b
   }
   pass->outer_command.t = t;
   if (inner_) {
-    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t start = monotonicNow();
     pass->inner_status = inner_->compute(estimate, pass->outer_command, &pass->command);
-    pass->inner_ns = nsSince(start);
+    const std::int64_t end = monotonicNow();
+    pass->inner_ns = end - start;
+    trace::pointAt(start, trace::Event::kInnerBegin, command_id_, trace::simNs(t), trace_lane_);
+    trace::pointAt(end, trace::Event::kInnerEnd, command_id_, trace::simNs(t), trace_lane_);
     inner_times_.record(pass->inner_ns);
     disturbance_force_ = inner_->forceDisturbance();
     if (!usable(pass->inner_status) || !pass->command.valid()) {
@@ -104,6 +126,8 @@ void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, b
     pass->command = pass->outer_command;
   }
   pass->command.t = t;
+  pass->command.id = command_id_;
+  trace::point(trace::Event::kBridgeSend, command_id_, trace::simNs(t), static_cast<std::uint32_t>(pass->command.mode));
   pass->bridge_status = bridge_->send(pass->command);
 }
 

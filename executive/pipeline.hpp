@@ -8,7 +8,8 @@
 // runs every tick on the held outer command and the newest estimate. An inner controller's force-disturbance
 // estimate reaches the outer controller as the estimate's f_d.
 // control() is the real-time part: no allocation, no locks, no exceptions. It times the outer and inner
-// controller calls (CLOCK_MONOTONIC through steady_clock, a vDSO read) into fixed-size recorders.
+// controller calls (CLOCK_MONOTONIC, a vDSO read) into fixed-size recorders, and traces every stage
+// (rt_tools/trace: estimate, sampler, outer, inner, bridge send) with the tick's command id.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -57,14 +58,18 @@ class Pipeline {
   static std::unique_ptr<Pipeline> fromParams(const ParamNode& node, const QuadrotorModel& model,
                                               Simulator* simulator, double period = 0.0);
 
+  /// The id of this tick's command (Command::id, the trace's command id) for what follows; RT-safe.
+  void beginTick(std::uint64_t command_id) { command_id_ = command_id; }
+  /// Which pipeline this is in traces (0 primary, 1 backup): the `arg` of its stage events.
+  void setTraceLane(std::uint32_t lane) { trace_lane_ = lane; }
   /// Estimate only (the pilot looks at the state before deciding whether to control).
-  Status estimate(double t, QuadState* state) { return estimator_->estimate(t, state); }
+  Status estimate(double t, QuadState* state);
   /// Sampler, controller and bridge for time t on `estimate`; fills `pass`. Multi-rate: on a tick that is not an
   /// outer tick the sampler and the outer controller do not run; the last outer command is re-stamped and sent
   /// (an inner controller, when the pipeline has one, will run every tick on it).
   void control(double t, const QuadState& estimate, ForwardPass* pass, bool outer_tick = true);
-  /// Sends `command` through the bridge (idle or off commands decided by the pilot).
-  Status send(const Command& command) { return bridge_->send(command); }
+  /// Sends `command` through the bridge (idle or off commands decided by the pilot), stamped with the tick's id.
+  Status send(const Command& command);
   Status sendFailsafe(double t) { return bridge_->sendFailsafe(t); }
   /// Forgets controller and sampler memory.
   void reset();
@@ -93,6 +98,8 @@ class Pipeline {
   ForwardPass last_outer_;       ///< the last outer tick's result (held between outer ticks)
   bool has_last_outer_{false};
   Vector3 disturbance_force_{Vector3::Zero()};  ///< the inner controller's f_d estimate, for the next outer call
+  std::uint64_t command_id_{0};
+  std::uint32_t trace_lane_{0};
   // Exact percentiles for the first kTimedCalls calls (about 4 min at 500 Hz), 1 us histogram bins after that.
   static constexpr std::size_t kTimedCalls = 1u << 17;
   rt::LatencyRecorder outer_times_{kTimedCalls};

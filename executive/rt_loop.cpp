@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rt_tools/trace/tracer.hpp"
+
 namespace agi {
 namespace {
 
@@ -135,7 +137,9 @@ void RtLoop::sleepUntil(std::int64_t deadline_ns) const noexcept {
 }
 
 void RtLoop::run() {
-  // Set-up inside the thread (see rt_thread.hpp); everything after the hand-shake is the RT path.
+  // Set-up inside the thread (see rt_thread.hpp); everything after the hand-shake is the RT path. The trace ring
+  // is allocated here, before memory is locked and the loop starts.
+  if (params_.trace_capacity > 0) trace::Tracer::instance().attachThisThread("rt_loop", params_.trace_capacity);
   RtSetupReport report = applyRtThreadConfig(params_.thread, &dma_);
   {
     std::ostringstream os;
@@ -188,6 +192,7 @@ void RtLoop::run() {
       }
       overrun_count_.fetch_add(1, std::memory_order_relaxed);
       overruns_.tryPush(e);
+      trace::pointAt(s.end_ns, trace::Event::kOverrun, k, 0, static_cast<std::uint32_t>(e.skipped));
     }
     if (!go_on) break;
     k = next;

@@ -76,6 +76,8 @@ struct RtLoopParams {
   unsigned outer_divisor{1};           ///< outer hook every k-th tick
   std::size_t sample_capacity{1 << 16};
   std::size_t event_capacity{1024};
+  /// Records of the loop thread's trace ring (rt_tools/trace); 0: the loop thread is not traced.
+  std::size_t trace_capacity{0};
   RtThreadConfig thread;
 };
 

@@ -3,6 +3,7 @@
 //  - single-rotor thrusts f_1..f_4 [N] in the rotor order of the quadrotor file;
 //  - collective thrust [N] along body z plus body rates [rad/s].
 #include <cmath>
+#include <cstdint>
 
 #include "modules/core/math.hpp"
 
@@ -16,6 +17,9 @@ struct Command {
   Vector4 thrusts{Vector4::Zero()};     ///< single-rotor thrusts [N]       (mode kRotorThrusts)
   double collective_thrust{0.0};        ///< total thrust along body z [N]   (mode kCollectiveThrustBodyRates)
   Vector3 body_rates{Vector3::Zero()};  ///< desired body rates [rad/s]      (mode kCollectiveThrustBodyRates)
+  /// Which command this is, for tracing it from the controller to the thrust it causes (the executive stamps the
+  /// tick's id before the bridge sends it; 0: not stamped). Not part of what the vehicle is asked to do.
+  std::uint64_t id{0};
 
   static Command rotorThrusts(double time, const Vector4& f) {
     Command c;

@@ -55,8 +55,11 @@ class DelayedLowLevelController final : public LowLevelController {
   DelayedLowLevelController(std::unique_ptr<LowLevelController> inner, int steps)
       : inner_(std::move(inner)), delay_(steps) {}
   Status update(const Command& command, const ImuSample& imu, Vector4* speed_command) override {
-    return inner_->update(delay_.push(command), imu, speed_command);
+    const Command out = delay_.push(command);
+    acted_on_ = out.id;
+    return inner_->update(out, imu, speed_command);
   }
+  std::uint64_t actedOnCommandId(const Command& /*latched*/) const override { return acted_on_; }
   void reset() override {
     delay_.reset();
     inner_->reset();
@@ -69,6 +72,7 @@ class DelayedLowLevelController final : public LowLevelController {
  private:
   std::unique_ptr<LowLevelController> inner_;
   CommandDelayLine delay_;
+  std::uint64_t acted_on_{0};
 };
 
 }  // namespace agi

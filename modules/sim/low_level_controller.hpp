@@ -67,6 +67,9 @@ class LowLevelController {
   /// Forgets internal memory (filters, integrators).
   virtual void reset() {}
   virtual const char* name() const = 0;
+  /// The id (Command::id) of the command the last update() acted on, given the one it was called with: the same
+  /// one, unless a link delays it (tracing: when a command reached the low-level controller).
+  virtual std::uint64_t actedOnCommandId(const Command& latched) const { return latched.id; }
 };
 
 struct SimpleLowLevelControllerParams {

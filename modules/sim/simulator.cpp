@@ -120,6 +120,7 @@ Status Simulator::reset(const QuadState& initial, RotorStart rotors) {
   failed_ = false;
   touchdown_speed_ = 0.0;
   low_level_controller_->reset();
+  acted_on_id_ = 0;
   rotor_model_->reset();
   if (rotors == RotorStart::kHover) {
     const double hover = plant_.hoverThrustPerRotor();
@@ -184,6 +185,7 @@ void Simulator::rest(Vector13& x) const {
 Status Simulator::step() {
   if (failed_) return Status::kFailed;
   const Status llc = low_level_controller_->update(command_, imu_, &speed_command_);
+  acted_on_id_ = low_level_controller_->actedOnCommandId(command_);
   motors_.step(speed_command_);
   computeWrench();
 

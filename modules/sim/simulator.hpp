@@ -126,6 +126,8 @@ class Simulator {
   /// Vertical speed of the last touchdown [m/s] (0 if none since reset()).
   double touchdownSpeed() const { return touchdown_speed_; }
   const Command& command() const { return command_; }
+  /// Command::id of the command the low-level controller acted on in the last step (after any link delay).
+  std::uint64_t actedOnCommandId() const { return acted_on_id_; }
 
   const QuadrotorModel& model() const { return model_; }
   /// Mass of the simulated vehicle [kg]: model mass + disturbance.added_mass.
@@ -158,6 +160,7 @@ class Simulator {
   long long steps_{0};
   Command command_;
   Vector4 speed_command_{Vector4::Zero()};
+  std::uint64_t acted_on_id_{0};
   Vector3 v_body_{Vector3::Zero()};  ///< R^T v of x_ [m/s]
   RotorWrench wrench_;
   QuadState state_;

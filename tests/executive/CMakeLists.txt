@@ -6,6 +6,8 @@ agi_add_test(NAME executive_test
 agi_add_test(NAME forward_pass_allocation_test
              SOURCES forward_pass_allocation_test.cpp
              LIBS agi_executive_lib agi_test_allocation_counter)
+# The executive's tracepoints in a flight (its own program: it owns the process-wide tracer).
+agi_add_test(NAME trace_flight_test SOURCES trace_flight_test.cpp LIBS agi_executive_lib)
 # The guard on its own.
 agi_add_test(NAME guard_test SOURCES guard_test.cpp LIBS agi_executive_lib)
 # Guard trips and pipeline switches in the pilot, lockstep and real-time; counts allocations (its own program).
