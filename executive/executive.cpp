@@ -1,5 +1,7 @@
 #include "executive/executive.hpp"
 
+#include "executive/input_log.hpp"
+
 #include <type_traits>
 
 #include <chrono>
@@ -64,6 +66,7 @@ void Executive::feedEstimators() {
   // The ground truth goes to every estimator (feedthrough and mock VIO use it; EKFs ignore it and fuse only the
   // simulated sensors below).
   pilot_->addState(simulator_->state());
+  if (observer_) observer_->measurement(simulator_->state());
   if (!sensors_) return;
   sensors_->drain([this](const auto& sample) {
     using T = std::decay_t<decltype(sample)>;
@@ -74,6 +77,7 @@ void Executive::feedEstimators() {
     } else if constexpr (std::is_same_v<T, RotorSpeedSample>) {
       pilot_->addRotorSpeeds(sample);
     }  // battery samples: no estimator reads them yet (the telemetry will)
+    if (observer_) observer_->measurement(sample);
   });
 }
 
@@ -94,6 +98,7 @@ bool Executive::tick() {
   const double t = time();
   feedEstimators();  // every estimator: primary and backup
   pilot_->tick(t, ticks_ % params_.outerDivisor() == 0);
+  if (observer_) observer_->tick(ticks_, t, ticks_ % params_.outerDivisor() == 0, *pilot_);
   ++ticks_;
   return advanceSimulator(time());
 }
@@ -102,6 +107,7 @@ bool Executive::tick() {
 
 const RtSetupReport& Executive::startRealtime(RtLoop::HookFn outer, unsigned outer_divisor) {
   if (loop_) throw std::logic_error("Executive::startRealtime: the loop runs already");
+  if (observer_) throw std::logic_error("Executive::startRealtime: an input observer is lockstep only");
   const auto capacity = static_cast<std::size_t>(params_.task_queue_capacity);
   // Implicit producers (any submitting thread): up to 16 of them get room for `capacity` tasks without allocating.
   tasks_ = std::make_unique<moodycamel::ConcurrentQueue<TaskRequest>>(capacity, 0, 16);
@@ -250,7 +256,11 @@ int Executive::acquireSlot() {
 }
 
 TaskResult Executive::submit(const Task& task) {
-  if (!loop_) return pilot_->handle(task, time());
+  if (!loop_) {
+    TaskResult result = pilot_->handle(task, time());
+    if (observer_) observer_->task(ticks_, time(), task, result.accepted);
+    return result;
+  }
   TaskVerdict refused;
   refused.type = task.type;
   collectKept();

@@ -44,6 +44,8 @@
 
 namespace agi {
 
+class InputObserver;  // input_log.hpp
+
 /// YAML (the `executive` section):
 ///   rate_hz: 500                 # forward passes per second, [10, 10000]
 ///   realtime: false              # run the tick on the real-time loop (simulator paced to wall time)
@@ -130,6 +132,9 @@ class Executive {
   const ExecutiveParams& params() const { return params_; }
   /// Chooses the mode `Flight::run` uses (before the first tick).
   void setRealtime(bool realtime) { params_.realtime = realtime; }
+  /// Lockstep only: every measurement fed, task applied and tick run is also told to `observer` (the input log
+  /// of `agi fly --record-inputs`, input_log.hpp); null: none. startRealtime() refuses while one is set.
+  void setInputObserver(InputObserver* observer) { observer_ = observer; }
 
   /// Starts the real-time loop with params().rt and returns its set-up report. Throws std::logic_error if it runs.
   /// `outer` runs on the loop thread after every `outer_divisor`-th tick (multi-rate: slow work that must stay on
@@ -195,6 +200,7 @@ class Executive {
   double period_;
   unsigned long ticks_{0};  // the ticking thread's (lockstep caller, or the loop thread)
   std::uint64_t rt_offset_{0};
+  InputObserver* observer_{nullptr};
 
   // Real-time mode (sized in startRealtime()).
   std::unique_ptr<moodycamel::ConcurrentQueue<TaskRequest>> tasks_;

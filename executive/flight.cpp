@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "executive/input_log.hpp"
 #include "executive/mission_reference.hpp"
 
 namespace agi {
@@ -48,7 +49,8 @@ std::string FlightSummary::toJson() const {
      << ", \"outer_time\": " << outer_time.toJson() << ", \"inner_time\": " << inner_time.toJson()
      << ", \"guard\": " << (guard.empty() ? "null" : jsonString(guard)) << ", \"pipeline_switches\": " << pipeline_switches
      << ", \"ticks\": " << ticks
-     << ", \"wall_time_s\": " << jsonNumber(wall_time_s) << ", \"log_dir\": " << jsonString(log_dir) << "}";
+     << ", \"wall_time_s\": " << jsonNumber(wall_time_s) << ", \"log_dir\": " << jsonString(log_dir)
+     << ", \"inputs\": " << (inputs_file.empty() ? "null" : jsonString(inputs_file)) << "}";
   return os.str();
 }
 
@@ -76,13 +78,17 @@ std::string FlightSummary::toText() const {
                 rmse_m, max_err_m, est_rmse_m, est_att_rmse_deg, gates_passed, gates_total, controller.c_str(), timing, max_thrust_n, max_speed_mps, max_speed_mps * 3.6, peak_acc_mps2,
                 peak_acc_mps2 / kGravity, reference_duration_s, flight_time_s, ticks, wall_time_s,
                 wall_time_s > 0.0 ? flight_time_s / wall_time_s : 0.0, log_dir.c_str());
-  return buf;
+  if (inputs_file.empty()) return buf;
+  return std::string(buf) + "  inputs: " + inputs_file + " (agi replay " + inputs_file + ")\n";
 }
 
 std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::string& pipeline_file) {
   const ParamNode root = ParamNode::fromFile(path);
   std::unique_ptr<Flight> f(new Flight());
   f->name_ = std::filesystem::path(path).stem().string();
+  f->config_path_ = path;
+  f->pipeline_file_ = pipeline_file;
+  f->record_inputs_ = root.get<bool>("record_inputs", false);
   f->model_ = QuadrotorModel::fromFile(root.getPath("quadrotor"));
   auto simulator = std::make_unique<Simulator>(Simulator::fromParams(root.childOrFile("simulator"), f->model_));
   // Simulated sensors (optional): without them every estimator gets the simulator's true state only.
@@ -234,6 +240,18 @@ void Flight::progress(const TickTelemetry& r) const {
 FlightSummary Flight::run(const FlightOptions& options) {
   Executive& ex = *executive_;
   if (options.realtime) ex.setRealtime(*options.realtime);
+  const std::string dir = options.out_dir.empty() ? "out/" + name_ : options.out_dir;
+  std::filesystem::create_directories(dir);
+  // The input log (input_log.hpp): the executive tells the recorder every measurement, task and tick.
+  std::unique_ptr<InputRecorder> recorder;
+  if (options.record_inputs || record_inputs_) {
+    if (ex.params().realtime)
+      throw ConfigError(config_path_ + ": record_inputs: inputs are recorded in lockstep flights only (not --realtime)");
+    recorder = std::make_unique<InputRecorder>(dir + "/flight_inputs.bin",
+                                               RecordedConfig::collect(config_path_, pipeline_file_),
+                                               ex.params().rate_hz, ex.params().outerDivisor());
+    ex.setInputObserver(recorder.get());
+  }
   const auto wall_start = std::chrono::steady_clock::now();
   if (ex.params().realtime) {
     runRealtime(options);
@@ -242,9 +260,12 @@ FlightSummary Flight::run(const FlightOptions& options) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   FlightSummary summary = summarise(wall);
+  if (recorder) {
+    ex.setInputObserver(nullptr);
+    recorder->finish();
+    summary.inputs_file = recorder->path();
+  }
 
-  const std::string dir = options.out_dir.empty() ? "out/" + name_ : options.out_dir;
-  std::filesystem::create_directories(dir);
   log_->writeCsv(dir + "/flight_log.csv");
   if (std::isfinite(mission_->referenceStart())) {
     log_->writeTum(dir + "/trajectory.tum", mission_->referenceStart(), mission_->referenceEnd());

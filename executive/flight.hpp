@@ -11,6 +11,8 @@
 //   backup_pipeline: optional, the same schema: what the guard switches to (or switch_pipeline asks for)
 //   guard:     optional, see GuardParams (guard.hpp): box, watch, max_speed, max_tilt_deg, max_stale
 //   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout}
+//   record_inputs: optional, false by default: write the pilot's inputs to <out>/flight_inputs.bin for
+//              `agi replay` (input_log.hpp; lockstep flights only), as `agi fly --record-inputs` does
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,6 +48,7 @@ struct FlightSummary {
   unsigned long ticks{0};
   double wall_time_s{0.0};
   std::string log_dir;
+  std::string inputs_file;      ///< the input log (empty when not recorded)
 
   std::string toJson() const;
   std::string toText() const;
@@ -55,6 +58,7 @@ struct FlightOptions {
   std::optional<bool> realtime;  ///< overrides executive.realtime
   std::string out_dir;           ///< where the log goes; empty: out/<config name>
   bool progress{true};           ///< progress lines on stderr
+  bool record_inputs{false};     ///< write <out>/flight_inputs.bin (also the configuration's `record_inputs`)
 };
 
 class Flight {
@@ -80,6 +84,9 @@ class Flight {
   static FlightLogRow logRow(const TickTelemetry& row);
 
   std::string name_;
+  std::string config_path_;    ///< the file fromFile() read, and the pipeline file that replaced its section
+  std::string pipeline_file_;
+  bool record_inputs_{false};  ///< the configuration's `record_inputs`
   QuadrotorModel model_;
   std::unique_ptr<Executive> executive_;
   std::unique_ptr<Mission> mission_;

@@ -13,6 +13,7 @@
 #include "executive/flight.hpp"
 #include "executive/latency_stand.hpp"
 #include "executive/reference_report.hpp"
+#include "executive/replay.hpp"
 #include "executive/rt_bench.hpp"
 #include "rt_tools/rt_check.hpp"
 #include "modules/references/sampled_reference.hpp"
@@ -56,6 +57,8 @@ int runFly(const std::vector<std::string>& args) {
       options.progress = false;
     } else if (a == "--no-plot") {
       plot = false;
+    } else if (a == "--record-inputs") {
+      options.record_inputs = true;
     } else if (a == "--out") {
       if (i + 1 >= args.size()) {
         std::fprintf(stderr, "agi fly: --out needs a folder\n");
@@ -198,6 +201,8 @@ int runLatencyStand(const std::vector<std::string>& args) {
   return agi::runLatencyStandCommand(args, AGI_SOURCE_DIR);
 }
 
+int runReplay(const std::vector<std::string>& args) { return agi::runReplayCommand(args); }
+
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
 struct Subcommand {
@@ -206,8 +211,9 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 8> kSubcommands{{
-    {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR]: a simulated flight through the executive",
+const std::array<Subcommand, 9> kSubcommands{{
+    {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR] [--record-inputs]: a simulated flight "
+            "through the executive (--record-inputs: the pilot's inputs to DIR/flight_inputs.bin for agi replay)",
      &runFly},
     {"plan", "plan CONFIG [--csv FILE] [--dt S]: what the configuration's reference asks of the vehicle; write it as CSV",
      &runPlan},
@@ -224,6 +230,9 @@ const std::array<Subcommand, 8> kSubcommands{{
                       "load-cell latency experiment per simulated configuration (or on a CSV t,command,force): "
                       "dead time and first-order lag",
      &runLatencyStand},
+    {"replay", "replay FILE [--set key.path=value]... [--json]: re-run a recorded flight's pilot on its input log "
+               "and check that every command comes out bit-identical (or name the first tick and field that differ)",
+     &runReplay},
     {"help", "help: this text", &runHelp},
 }};
 

@@ -17,6 +17,8 @@ agi_add_test(NAME rt_loop_test SOURCES rt_loop_test.cpp LIBS agi_executive_lib)
 # replaced program-wide).
 agi_add_test(NAME rt_executive_test SOURCES rt_executive_test.cpp
              LIBS agi_executive_lib agi_test_allocation_counter ${CMAKE_DL_LIBS})
+# Input log and deterministic replay; counts allocations while recording (its own program).
+agi_add_test(NAME replay_test SOURCES replay_test.cpp LIBS agi_executive_lib agi_test_allocation_counter)
 
 # The command line as a user runs it.
 add_test(NAME Agi.FlyRaceCompletes
@@ -54,3 +56,23 @@ add_test(NAME Agi.LatencyStandRecoversTheConfiguredDelays
 set_tests_properties(Agi.LatencyStandRecoversTheConfiguredDelays PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"name\": \"offboard\", \"dead_time_ms\": 4[12]\\.[0-9]+, \"tau_ms\": 3[23]\\.[0-9]+"
                      TIMEOUT 120)
+add_test(NAME Agi.FlyHoverRecordsItsInputs
+         COMMAND agi fly configs/hover.yaml --record-inputs --json --quiet --no-plot
+                 --out ${CMAKE_BINARY_DIR}/test_out/hover_replay
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Agi.FlyHoverRecordsItsInputs PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"inputs\": \"[^\"]*hover_replay/flight_inputs.bin\"" TIMEOUT 120
+                     FIXTURES_SETUP hover_inputs)
+add_test(NAME Agi.ReplayOfARecordedFlightIsBitIdentical
+         COMMAND agi replay ${CMAKE_BINARY_DIR}/test_out/hover_replay/flight_inputs.bin --json
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Agi.ReplayOfARecordedFlightIsBitIdentical PROPERTIES
+                     PASS_REGULAR_EXPRESSION "replay: [0-9]+ ticks, every command bit-identical" TIMEOUT 120
+                     FIXTURES_REQUIRED hover_inputs)
+add_test(NAME Agi.ReplayWithAChangedGainNamesTheFirstTickAndField
+         COMMAND agi replay ${CMAKE_BINARY_DIR}/test_out/hover_replay/flight_inputs.bin
+                 --set "pipeline.controller.kp=[25, 25, 25]"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Agi.ReplayWithAChangedGainNamesTheFirstTickAndField PROPERTIES
+                     PASS_REGULAR_EXPRESSION "replay: first difference at tick [0-9]+ \\(t = [0-9.]+ s, pilot TAKEOFF\\): command\\.thrusts\\[[0-3]\\] recorded .* replayed .*replay: [0-9]+ of [0-9]+ ticks differ"
+                     TIMEOUT 120 FIXTURES_REQUIRED hover_inputs)
