@@ -32,6 +32,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <vector>
 
 #include <concurrentqueue/concurrentqueue.h>
@@ -134,7 +135,10 @@ class Executive {
   void setRealtime(bool realtime) { params_.realtime = realtime; }
   /// Lockstep only: every measurement fed, task applied and tick run is also told to `observer` (the input log
   /// of `agi fly --record-inputs`, input_log.hpp); null: none. startRealtime() refuses while one is set.
-  void setInputObserver(InputObserver* observer) { observer_ = observer; }
+  void setInputObserver(InputObserver* observer) {
+    if (loop_) throw std::logic_error("Executive::setInputObserver: an input observer is lockstep only");
+    observer_ = observer;
+  }
 
   /// Starts the real-time loop with params().rt and returns its set-up report. Throws std::logic_error if it runs.
   /// `outer` runs on the loop thread after every `outer_divisor`-th tick (multi-rate: slow work that must stay on

@@ -51,12 +51,18 @@ class ConfigCopy {
     std::string templ = (fs::temp_directory_path() / "agi-replay-XXXXXX").string();
     if (::mkdtemp(templ.data()) == nullptr) throw std::runtime_error("replay: cannot create a temporary folder");
     root_ = templ;
-    for (const RecordedFile& f : config_.files) {
-      std::string bytes = f.bytes;
-      if (isYaml(f.path)) {
-        for (const RecordedFile& other : config_.files) bytes = replacePath(bytes, other.path, root_ + other.path);
+    try {
+      for (const RecordedFile& f : config_.files) {
+        std::string bytes = f.bytes;
+        if (isYaml(f.path)) {
+          for (const RecordedFile& other : config_.files) bytes = replacePath(bytes, other.path, root_ + other.path);
+        }
+        write(f.path, bytes);
       }
-      write(f.path, bytes);
+    } catch (...) {
+      std::error_code ec;
+      fs::remove_all(root_, ec);
+      throw;
     }
   }
   ~ConfigCopy() {

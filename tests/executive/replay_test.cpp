@@ -126,6 +126,35 @@ TEST_F(Replay, RecordedGeometricFlightReplaysBitIdentical) {
       << report.toJson();
 }
 
+TEST_F(Replay, ReplayUsesTheRecordedCopyOfConfigurationFilesChangedSince) {
+  const std::string config = *dir_ + "/geometric.yaml";
+  const std::string original = readAll(config);
+  std::string changed = original;
+  changed.replace(changed.find("hover_before: 0.2"), 17, "hover_before: 3.0");
+  writeAll(config, changed);
+  const ReplayReport report = replayInputLog(*geometric_);
+  writeAll(config, original);
+  EXPECT_TRUE(report.identical()) << report.toText();
+  ASSERT_EQ(report.notes.size(), 1u);
+  EXPECT_EQ(report.notes[0], fs::absolute(config).lexically_normal().string() +
+                                 " changed since the recording (replayed from the recorded copy)");
+}
+
+TEST_F(Replay, RecordingARealTimeFlightIsRefused) {
+  auto flight = Flight::fromFile(*dir_ + "/geometric.yaml");
+  FlightOptions options;
+  options.out_dir = *dir_ + "/realtime";
+  options.progress = false;
+  options.record_inputs = true;
+  options.realtime = true;
+  try {
+    flight->run(options);
+    ADD_FAILURE() << "a real-time flight recorded its inputs";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("lockstep flights only"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(Replay, RecordedEkfNmpcIndiFlightWithSensorsReplaysBitIdentical) {
   unsigned long ticks = 0;
   const std::string log = record("ekf", ekfConfig(test::sourceDir()), &ticks);
