@@ -1,5 +1,7 @@
 #include "executive/executive.hpp"
 
+#include "executive/input_log.hpp"
+
 #include <type_traits>
 
 #include <chrono>
@@ -67,6 +69,7 @@ void Executive::feedEstimators() {
   // simulated sensors below).
   pilot_->addState(simulator_->state());
   vehicle_trace_.sampleIn(trace::SampleKind::kState, simulator_->state().t);
+  if (observer_) observer_->measurement(simulator_->state());
   if (!sensors_) return;
   sensors_->drain([this](const auto& sample) {
     using T = std::decay_t<decltype(sample)>;
@@ -80,6 +83,7 @@ void Executive::feedEstimators() {
       pilot_->addRotorSpeeds(sample);
       vehicle_trace_.sampleIn(trace::SampleKind::kRotorSpeeds, sample.t);
     }  // battery samples: no estimator reads them yet (the telemetry will)
+    if (observer_) observer_->measurement(sample);
   });
 }
 
@@ -111,6 +115,7 @@ bool Executive::advanceSimulator(double t) {
 bool Executive::tick() {
   const double t = time();
   forwardPass(ticks_, t);
+  if (observer_) observer_->tick(ticks_, t, ticks_ % params_.outerDivisor() == 0, *pilot_);
   ++ticks_;
   return advanceSimulator(time());
 }
@@ -119,6 +124,7 @@ bool Executive::tick() {
 
 const RtSetupReport& Executive::startRealtime(RtLoop::HookFn outer, unsigned outer_divisor) {
   if (loop_) throw std::logic_error("Executive::startRealtime: the loop runs already");
+  if (observer_) throw std::logic_error("Executive::startRealtime: an input observer is lockstep only");
   const auto capacity = static_cast<std::size_t>(params_.task_queue_capacity);
   // Implicit producers (any submitting thread): up to 16 of them get room for `capacity` tasks without allocating.
   tasks_ = std::make_unique<moodycamel::ConcurrentQueue<TaskRequest>>(capacity, 0, 16);
@@ -266,7 +272,11 @@ int Executive::acquireSlot() {
 }
 
 TaskResult Executive::submit(const Task& task) {
-  if (!loop_) return pilot_->handle(task, time());
+  if (!loop_) {
+    TaskResult result = pilot_->handle(task, time());
+    if (observer_) observer_->task(ticks_, time(), task, result.accepted);
+    return result;
+  }
   TaskVerdict refused;
   refused.type = task.type;
   collectKept();
