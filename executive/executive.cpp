@@ -60,7 +60,7 @@ Executive::Executive(ExecutiveParams params, std::unique_ptr<Simulator> simulato
 
 Executive::~Executive() { stopRealtime(); }
 
-void Executive::feedEstimators() {
+void Executive::feedEstimators(std::int64_t fed_ns) {
   if (!simulator_) return;
   // The truth at the tick's time, for its telemetry row (the simulator moves on after the forward pass).
   tick_truth_ = simulator_->state();
@@ -68,20 +68,20 @@ void Executive::feedEstimators() {
   // The ground truth goes to every estimator (feedthrough and mock VIO use it; EKFs ignore it and fuse only the
   // simulated sensors below).
   pilot_->addState(simulator_->state());
-  vehicle_trace_.sampleIn(trace::SampleKind::kState, simulator_->state().t);
+  vehicle_trace_.sampleIn(fed_ns, trace::SampleKind::kState, simulator_->state().t);
   if (observer_) observer_->measurement(simulator_->state());
   if (!sensors_) return;
-  sensors_->drain([this](const auto& sample) {
+  sensors_->drain([this, fed_ns](const auto& sample) {
     using T = std::decay_t<decltype(sample)>;
     if constexpr (std::is_same_v<T, ImuSample>) {
       pilot_->addImu(sample);
-      vehicle_trace_.sampleIn(trace::SampleKind::kImu, sample.t);
+      vehicle_trace_.sampleIn(fed_ns, trace::SampleKind::kImu, sample.t);
     } else if constexpr (std::is_same_v<T, Pose>) {
       pilot_->addPose(sample);
-      vehicle_trace_.sampleIn(trace::SampleKind::kPose, sample.t);
+      vehicle_trace_.sampleIn(fed_ns, trace::SampleKind::kPose, sample.t);
     } else if constexpr (std::is_same_v<T, RotorSpeedSample>) {
       pilot_->addRotorSpeeds(sample);
-      vehicle_trace_.sampleIn(trace::SampleKind::kRotorSpeeds, sample.t);
+      vehicle_trace_.sampleIn(fed_ns, trace::SampleKind::kRotorSpeeds, sample.t);
     }  // battery samples: no estimator reads them yet (the telemetry will)
     if (observer_) observer_->measurement(sample);
   });
@@ -89,8 +89,9 @@ void Executive::feedEstimators() {
 
 void Executive::forwardPass(std::uint64_t index, double t) {
   const std::uint64_t id = index + 1;
-  trace::point(trace::Event::kTickBegin, id, trace::simNs(t));
-  feedEstimators();  // every estimator: primary and backup
+  const std::int64_t begin = trace::active() ? trace::monotonicNs() : 0;
+  trace::pointAt(begin, trace::Event::kTickBegin, id, trace::simNs(t));
+  feedEstimators(begin);  // every estimator: primary and backup
   pilot_->tick(t, index % params_.outerDivisor() == 0, id);
   vehicle_trace_.commandSent(pilot_->lastPass().command);
   trace::point(trace::Event::kTickEnd, id, trace::simNs(t));

@@ -199,8 +199,8 @@ class Executive {
   Vector4 tick_rotor_speeds_{Vector4::Zero()};
   /// Steps the simulator to t, and the sensors after each of its steps. False on a crash.
   bool advanceSimulator(double t);
-  /// Ground truth (addState) and the sensor samples delivered by now, to every estimator.
-  void feedEstimators();
+  /// Ground truth (addState) and the sensor samples delivered by now, to every estimator (traced at fed_ns).
+  void feedEstimators(std::int64_t fed_ns = 0);
   /// The pilot's forward pass of tick `index` (command id index + 1), traced.
   void forwardPass(std::uint64_t index, double t);
   VehicleTrace vehicle_trace_;  ///< sensor-in, low-level controller and thrust tracepoints

@@ -82,23 +82,26 @@ void Pipeline::control(double t, const QuadState& estimate, ForwardPass* pass, b
   } else {
     has_last_outer_ = false;
     pass->outer_ran = true;
-    trace::point(trace::Event::kSamplerBegin, command_id_, trace::simNs(t), trace_lane_);
+    // The outer controller sees the inner controller's estimate of the external force as known (f_d).
+    QuadState outer_state = estimate;
+    outer_state.fd += disturbance_force_;
+    // Three clock reads for the sampler and the outer controller: the sampler's end is the controller's start.
+    // The trace records are written after the timed part.
+    const std::int64_t sampling = monotonicNow();
     pass->sample_status = sampler_->sample(references_, estimate, t, controller_->horizon(), &horizon_);
-    trace::point(trace::Event::kSamplerEnd, command_id_, trace::simNs(t), trace_lane_);
+    const std::int64_t start = monotonicNow();
+    trace::pointAt(sampling, trace::Event::kSamplerBegin, command_id_, trace::simNs(t), trace_lane_);
+    trace::pointAt(start, trace::Event::kSamplerEnd, command_id_, trace::simNs(t), trace_lane_);
     if (!usable(pass->sample_status)) {
       pass->control_status = Status::kNotReady;
       return;
     }
-    pass->setpoint = horizon_.front();
-    // The outer controller sees the inner controller's estimate of the external force as known (f_d).
-    QuadState outer_state = estimate;
-    outer_state.fd += disturbance_force_;
-    const std::int64_t start = monotonicNow();
     pass->control_status = controller_->compute(outer_state, horizon_, &pass->outer_command);
     const std::int64_t end = monotonicNow();
     pass->outer_ns = end - start;
     trace::pointAt(start, trace::Event::kOuterBegin, command_id_, trace::simNs(t), trace_lane_);
     trace::pointAt(end, trace::Event::kOuterEnd, command_id_, trace::simNs(t), trace_lane_);
+    pass->setpoint = horizon_.front();
     outer_times_.record(pass->outer_ns);
     if (!usable(pass->control_status) || !pass->outer_command.valid()) {
       if (usable(pass->control_status)) pass->control_status = Status::kFailed;

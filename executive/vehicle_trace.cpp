@@ -16,10 +16,10 @@ double commandedCollective(const Command& command) {
   return NAN;
 }
 
-void VehicleTrace::sampleIn(trace::SampleKind kind, double t) {
+void VehicleTrace::sampleIn(std::int64_t fed_ns, trace::SampleKind kind, double t) {
   if (!trace::active()) return;
   const auto k = static_cast<std::size_t>(kind);
-  trace::point(trace::Event::kSensorIn, trace::sampleId(kind, sequence_[k]++), trace::simNs(t),
+  trace::pointAt(fed_ns, trace::Event::kSensorIn, trace::sampleId(kind, sequence_[k]++), trace::simNs(t),
                static_cast<std::uint32_t>(kind));
 }
 

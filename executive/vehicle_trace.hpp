@@ -30,8 +30,9 @@ class VehicleTrace {
 
   explicit VehicleTrace(ThrustWatchParams params = {}) : watch_(params) {}
 
-  /// A sample of `kind` stamped t [s] goes to the estimators.
-  void sampleIn(trace::SampleKind kind, double t);
+  /// A sample of `kind` stamped t [s] goes to the estimators at `fed_ns` (CLOCK_MONOTONIC: the samples of one
+  /// tick share the tick's stamp, one clock read for all).
+  void sampleIn(std::int64_t fed_ns, trace::SampleKind kind, double t);
   /// The tick sent `command` (its id stamped).
   void commandSent(const Command& command);
   /// After one simulator step that began at t0 [s].
