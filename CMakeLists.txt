@@ -47,7 +47,7 @@ elseif(NOT AGI_SANITIZE STREQUAL "")
 endif()
 
 # Parts of the house, in dependency order (see DESIGN.md). A part that is not written yet is simply absent.
-set(AGI_MODULES core references samplers estimators controllers sim bridges)
+set(AGI_MODULES core references samplers estimators controllers sim bridges perception)
 foreach(part IN LISTS AGI_MODULES)
   if(EXISTS ${PROJECT_SOURCE_DIR}/modules/${part}/CMakeLists.txt)
     add_subdirectory(modules/${part})

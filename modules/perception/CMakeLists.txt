@@ -1,0 +1,2 @@
+add_library(agi_perception STATIC camera_model.cpp gate_renderer.cpp gate_detector.cpp)
+target_link_libraries(agi_perception PUBLIC agi_core)
