@@ -25,9 +25,10 @@
 // 3. associate(): with the expected gates (world) and a camera pose prior, each detection takes the index of the
 //    nearest gate centre within max_association_distance, and its visible fraction is taken against that gate's
 //    own frame area.
-// Accuracy (tests/perception/gate_detector_test.cpp): a whole gate at 3-12 m is found within about 1 cm + 0.3 % of
-// its distance of the true centre, with depth noise of 5 mm + 0.002 Z^2 (1 sigma).
-//
+// Accuracy (tests/perception/gate_detector_test.cpp, 72 views of the race track's gates at 3-12 m, depth noise
+// 5 mm + 0.002 Z^2 per pixel): worst error of the relative position 1.2 mm at 5 m, 16 mm at 12 m, against a test
+// bound of 1 cm + 0.3 % of the distance. What remains is the noise of the mean, sigma(Z) Z / (fx sqrt(A)) for a
+// frame of area A (7.5 mm at 12 m), and the pixel grid (well under 0.1 px, 0.03 % of the distance).
 // Real-time contract: detect() reads the caller's view (the IPC frame's payload), writes the fixed-capacity
 // output, never allocates or throws. Scratch buffers (runs, union-find, per-row index) are sized at construction
 // for the camera; when a frame has more runs than max_runs the rows past the limit are not examined and detect()
