@@ -9,6 +9,8 @@
 // typical drone-racing gate, not a measured one; configs/tracks/race_uzh_7g.yaml gives 2.4 m openings (its
 // TOGT-Planner source) and a caller may render those as the inner size.
 // A plain struct, so that perception depends on nothing of the executive: the caller fills it from its track.
+#include <cmath>
+
 #include "modules/core/math.hpp"
 
 namespace agi {

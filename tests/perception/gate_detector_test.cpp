@@ -148,6 +148,31 @@ TEST(GateDetector, RelativePositionAlongTheRaceTrackIsWithinTheBoundWithNoise) {
   std::printf("\n");
 }
 
+TEST(GateDetector, FullHdCameraTiltedUpOnAQuadrotorPitchedForwardFindsTheGateAhead) {
+  // Fast forward flight: body pitched 25 deg nose-down, camera tilted up 25 deg on its mount, so that the optical
+  // axis is level again; a 1920 x 1080 frame. The gate 6 m ahead on that axis appears at the image centre.
+  CameraParams cp;
+  cp.intrinsics = {1920, 1080, 960.0, 960.0, 959.5, 539.5};
+  cp.extrinsics.position = Vector3(0.1, 0.0, 0.03);
+  cp.extrinsics.pitch_up = 25.0 * M_PI / 180.0;
+  GateRendererParams noisy;
+  noisy.depth_noise_std = 0.005;
+  noisy.depth_noise_quadratic = 0.002;
+  Scene s(noisy, {}, cp);
+  QuadState state = QuadState::hoverAt(Vector3(0.0, 0.0, 2.0));
+  state.q = Quaternion(Eigen::AngleAxisd(cp.extrinsics.pitch_up, Vector3::UnitY()));  // nose down
+  const CameraPose pose = s.camera.poseInWorld(state);
+  ASSERT_LT((pose.rotation.col(2) - Vector3::UnitX()).norm(), 1e-9);  // level optical axis
+  const std::vector<GateFrame> gates{GateFrame::upright(pose.position + Vector3(6.0, 0.0, 0.0), M_PI)};
+  ASSERT_EQ(s.see(pose, gates), Status::kOk);
+  ASSERT_EQ(s.detections.count, 1);
+  const GateDetection& d = s.detections.items[0];
+  EXPECT_NEAR(d.centre.u, 959.5, 0.5);
+  EXPECT_NEAR(d.centre.v, 539.5, 0.5);
+  EXPECT_LT((d.positionCamera() - Vector3(0.0, 0.0, 6.0)).norm(), 0.01 + 0.003 * 6.0);
+  EXPECT_GT(d.confidence, 0.95);
+}
+
 TEST(GateDetector, Z16FramesGiveTheSameDetections) {
   Scene s;
   const std::vector<GateFrame> gates = test::framesOf(test::raceTrackGates());
