@@ -1,11 +1,12 @@
 #pragma once
 // Seeded Gaussian noise fast enough for every pixel of a 1920 x 1080 frame at 60 Hz.
 //
-// std::normal_distribution costs some 20 ns a sample: 40 ms a full-HD frame, more than the frame period. Here a
-// sample is one of the 4096 quantiles x_i = Phi^-1((i + 1/2) / 4096) of the standard normal, picked by 12 random
-// bits: 5 samples per 64-bit draw of xorshift64* (Vigna, "An experimental exploration of Marsaglia's xorshift
-// generators, scrambled", ACM TOMS 2016), about 1 ns each. The table is rescaled to unit variance; it is exactly
-// symmetric (mean 0) and its tails stop at |x| = 3.6 (probability 1/4096 beyond them is folded into the last levels).
+// std::normal_distribution costs tens of ns a sample: tens of ms a full-HD frame, as long as the frame period.
+// Here a sample is one of the 4096 quantiles x_i = Phi^-1((i + 1/2) / 4096) of the standard normal, picked by 12
+// random bits: 5 samples per 64-bit draw of xorshift64* (Vigna, "An experimental exploration of Marsaglia's
+// xorshift generators, scrambled", ACM TOMS 2016), a table look-up and a shift each. The table is rescaled to unit
+// variance; it is exactly symmetric (mean 0), each level stands for 1/4096 of the probability, and the outermost
+// ones (|x| = 3.7) for the tails beyond them.
 // Seeding goes through splitmix64 (Steele, Lea and Flood, OOPSLA 2014), so neighbouring seeds give unrelated
 // streams. Same seed, same numbers, on every machine (integer arithmetic and a table built once).
 #include <array>
