@@ -1,7 +1,8 @@
 # The executive: time, threads and order, the pilot and pipeline, and the `agi` command line.
 add_library(agi_executive_lib STATIC
   pipeline.cpp guard.cpp pilot.cpp moves.cpp executive.cpp mission.cpp mission_reference.cpp track.cpp
-  flight_log.cpp flight.cpp compare.cpp reference_report.cpp rt_thread.cpp rt_loop.cpp latency_stand.cpp)
+  flight_log.cpp flight.cpp compare.cpp reference_report.cpp rt_thread.cpp rt_loop.cpp latency_stand.cpp
+  trace_command.cpp)
 target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_controllers agi_bridges agi_sim
                                                agi_references agi_rt_tools agi_core agi_concurrentqueue Threads::Threads)
 

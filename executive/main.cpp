@@ -14,6 +14,7 @@
 #include "executive/latency_stand.hpp"
 #include "executive/reference_report.hpp"
 #include "executive/rt_bench.hpp"
+#include "executive/trace_command.hpp"
 #include "rt_tools/rt_check.hpp"
 #include "modules/references/sampled_reference.hpp"
 #include "modules/references/trajectory_csv.hpp"
@@ -198,6 +199,8 @@ int runLatencyStand(const std::vector<std::string>& args) {
   return agi::runLatencyStandCommand(args, AGI_SOURCE_DIR);
 }
 
+int runTrace(const std::vector<std::string>& args) { return agi::runTraceCommand(args, AGI_SOURCE_DIR); }
+
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
 struct Subcommand {
@@ -206,7 +209,7 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 8> kSubcommands{{
+const std::array<Subcommand, 9> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR]: a simulated flight through the executive",
      &runFly},
     {"plan", "plan CONFIG [--csv FILE] [--dt S]: what the configuration's reference asks of the vehicle; write it as CSV",
@@ -224,6 +227,10 @@ const std::array<Subcommand, 8> kSubcommands{{
                       "load-cell latency experiment per simulated configuration (or on a CSV t,command,force): "
                       "dead time and first-order lag",
      &runLatencyStand},
+    {"trace", "trace export FILE [--format chrome] [-o OUT.json] | trace report FILE [--json] [--plot-dir DIR] "
+              "[--no-plot]: a flight's execution trace as Chrome Trace Event JSON (Perfetto), or its per-stage "
+              "latencies, command-to-thrust times, overruns and drops with plots",
+     &runTrace},
     {"help", "help: this text", &runHelp},
 }};
 

@@ -396,7 +396,11 @@ std::string TraceAnalysis::toText(const TraceData& trace) const {
     note += " us (";
     note += nominal_period_source;
     note += ')';
-    if (realtime_known && !realtime) note += "; lockstep: wall periods are the simulation's compute speed";
+    if (!realtime_known) {
+      note += "; no metadata 'realtime': in lockstep, wall periods are the simulation's compute speed";
+    } else if (!realtime) {
+      note += "; lockstep: wall periods are the simulation's compute speed";
+    }
     out += statsRow("  %-24s", "tick jitter |period-T|", "wall", tick_jitter, false, note);
   }
 

@@ -7,7 +7,6 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
-#include <iterator>
 #include <type_traits>
 
 #include "modules/core/params.hpp"
@@ -485,10 +484,14 @@ class Payload {
 
 TraceData TraceReader::read(const std::string& path, const TraceReadOptions& options) {
   const auto fail = [&path](std::size_t at, const std::string& msg) { failAt(path, at, msg); };
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw TraceFormatError(concat({path, ": cannot open the trace file: ", std::strerror(errno)}));
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw TraceFormatError(concat({path, ": reading the trace file failed"}));
+  const std::streamoff file_size = in.tellg();
+  std::vector<unsigned char> bytes(file_size > 0 ? static_cast<std::size_t>(file_size) : 0);
+  in.seekg(0);
+  if (!bytes.empty() && !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
+    throw TraceFormatError(concat({path, ": reading the trace file failed"}));
+  }
 
   TraceData t;
   t.path = path;

@@ -307,9 +307,10 @@ TEST_F(TraceFileTest, EveryTruncationReadsAPrefixWithAWarningOrFailsInThePreambl
 
 TEST_F(TraceFileTest, TruncatedBlockIsReportedWithItsOffsetAndSizes) {
   const std::string path = smallFile("trunc.agitrace", 12);
-  auto b = readBytes(path);
-  b.resize(b.size() - 100);  // inside the last records chunk (the footer is 42 bytes)
-  writeBytes(path, b);
+  const auto b = readBytes(path);
+  ASSERT_GT(b.size(), 100u);
+  // Cut inside the last records chunk (12 + 4 + 2 x 32 bytes), before the footer (12 + 36 bytes).
+  writeBytes(path, std::vector<unsigned char>(b.begin(), b.end() - 100));
   const TraceData t = TraceReader::read(path);
   ASSERT_EQ(t.warnings.size(), 1u);
   EXPECT_NE(t.warnings[0].find("the file ends inside a records chunk (expected "), std::string::npos)
