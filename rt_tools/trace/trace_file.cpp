@@ -518,6 +518,7 @@ TraceData TraceReader::read(const std::string& path, const TraceReadOptions& opt
     fail(10, concat({"expected 32-byte records, the file says ", std::to_string(record_bytes)}));
   }
 
+  t.records.reserve(size / kRecordBytes);  // an upper bound: one allocation, no copies while blocks append
   bool have_header = false;
   std::size_t at = kPreambleBytes;
   std::size_t last_complete = at;
@@ -626,7 +627,6 @@ TraceData TraceReader::read(const std::string& path, const TraceReadOptions& opt
                              std::to_string(4 + static_cast<std::uint64_t>(n) * kRecordBytes), " bytes"}));
         }
         const unsigned char* rp = p.bytes(static_cast<std::size_t>(n) * kRecordBytes, "records");
-        t.records.reserve(t.records.size() + n);
         for (std::uint32_t i = 0; i < n; ++i) {
           const Record r = getRecord(rp + static_cast<std::size_t>(i) * kRecordBytes);
           const std::size_t rec_at = body + 4 + static_cast<std::size_t>(i) * kRecordBytes;

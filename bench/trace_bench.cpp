@@ -1,0 +1,317 @@
+// Cost of one tracepoint (issue 7: at most 50 ns, median; an enabled LTTng-UST 2.13 tracepoint costs ~89 ns on
+// this machine) against baselines measured in the same run:
+//   BM_ClockGettime              clock_gettime(CLOCK_MONOTONIC) alone (vDSO), the floor of any stamped record
+//   BM_BareRingStoreWithClock    the same clock read and a 32-byte store into a plain per-thread ring (no atomics,
+//                                no switch, no drop check): the least a stamped tracer can do
+//   BM_TracepointEnabled         trace::point() on an attached thread with the tracer on. Its ring (64 Ki records)
+//                                is emptied outside the timed region every 32 Ki pushes, so every timed push finds
+//                                room: the figure is the push, never the drop path ("dropped" = 0 says so)
+//   BM_TracepointEnabledBackgroundDrain  the same with a drain thread emptying the ring concurrently, as in
+//                                flight (adds the consumer's cache-line traffic). On a loaded machine the drain
+//                                thread may not keep up with a push every few ns, and dropped pushes (counted,
+//                                dropped_fraction) are cheaper: read it together with that counter
+//   BM_TracepointAtGivenStamp    trace::pointAt() with a stamp the caller has: the push without the clock
+// Every loop has a compiler barrier (ClobberMemory) so that a call is not hoisted out of the loop.
+//   BM_TracepointDisabled        the tracer switched off (one thread-local and one relaxed load)
+//   BM_TracepointUntracedThread  a thread that never attached (one thread-local load)
+// The forward pass with and without tracing (issue 7: tracing adds at most 3 %):
+//   BM_ExecutiveTickTracing/0    one executive tick (as BM_ExecutiveTick: geometric pipeline, 2 simulator steps,
+//                                10 m/s polynomial) on an attached thread with the tracer off
+//   BM_ExecutiveTickTracing/1    the same with a TraceWriter draining into a file every 20 ms, tracer on: the
+//                                difference is what the executive's tracepoints cost per tick
+//                                (records_per_tick says how many it wrote)
+// And the off-line side on a race-sized synthetic trace (12 000 ticks, ~19 records each):
+//   BM_TraceReadRaceTrace, BM_ChromeExportRaceTrace (file size in the "bytes" counter).
+// Report: agi_bench --benchmark_filter='Trace|Clock|Bare' --benchmark_repetitions=5
+//         --benchmark_report_aggregates_only=true   (read the _median rows)
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "executive/executive.hpp"
+#include "executive/mission_reference.hpp"
+#include "modules/core/params.hpp"
+#include "rt_tools/trace/chrome_export.hpp"
+#include "rt_tools/trace/trace_analysis.hpp"
+#include "rt_tools/trace/trace_file.hpp"
+#include "rt_tools/trace/tracer.hpp"
+#include "tests/rt_tools/trace_synthetic.hpp"
+
+namespace {
+
+using namespace agi::trace;
+
+constexpr std::size_t kRingRecords = std::size_t{1} << 16;
+
+// Empties every ring while it runs (the role of TraceWriter's drain thread, without the file).
+class BackgroundDrain {
+ public:
+  BackgroundDrain()
+      : thread_([this] {
+          while (!stop_.load(std::memory_order_relaxed)) {
+            const std::size_t n = Tracer::instance().drain([](const ThreadRing&, const Record*, std::size_t) {});
+            if (n == 0) std::this_thread::sleep_for(std::chrono::microseconds(20));
+          }
+        }) {}
+  ~BackgroundDrain() {
+    stop_.store(true);
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+void BM_ClockGettime(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(monotonicNs());
+}
+BENCHMARK(BM_ClockGettime);
+
+struct BareRing {
+  std::unique_ptr<Record[]> slots{std::make_unique<Record[]>(kRingRecords)};
+  std::uint64_t head{0};
+};
+
+void BM_BareRingStoreWithClock(benchmark::State& state) {
+  static thread_local BareRing ring;
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    ring.slots[ring.head++ & (kRingRecords - 1)] =
+        Record{static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec, static_cast<std::int64_t>(i), i,
+               static_cast<std::uint16_t>(Event::kSensorIn), 0, 0};
+    benchmark::ClobberMemory();
+    ++i;
+  }
+  benchmark::DoNotOptimize(ring.slots[0]);
+}
+BENCHMARK(BM_BareRingStoreWithClock);
+
+// Empties the calling thread's ring outside the timed region every half ring, so that every timed push finds room.
+class InlineDrain {
+ public:
+  explicit InlineDrain(benchmark::State& state) : state_(state) {}
+  void maybe() {
+    if (++n_ < kRingRecords / 2) return;
+    state_.PauseTiming();
+    Tracer::instance().drain([](const ThreadRing&, const Record*, std::size_t) {});
+    n_ = 0;
+    state_.ResumeTiming();
+  }
+
+ private:
+  benchmark::State& state_;
+  std::size_t n_{0};
+};
+
+void BM_TracepointEnabled(benchmark::State& state) {
+  Tracer& tracer = Tracer::instance();
+  ThreadRing& ring = tracer.attachThisThread("bench", kRingRecords);
+  tracer.setEnabled(true);
+  const std::uint64_t dropped0 = ring.dropped();
+  InlineDrain drain(state);
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    point(Event::kSensorIn, i, static_cast<std::int64_t>(i), 1);
+    benchmark::ClobberMemory();
+    ++i;
+    drain.maybe();
+  }
+  tracer.setEnabled(false);
+  state.counters["dropped"] = static_cast<double>(ring.dropped() - dropped0);
+}
+BENCHMARK(BM_TracepointEnabled);
+
+void BM_TracepointEnabledBackgroundDrain(benchmark::State& state) {
+  Tracer& tracer = Tracer::instance();
+  ThreadRing& ring = tracer.attachThisThread("bench", kRingRecords);
+  tracer.setEnabled(true);
+  const std::uint64_t dropped0 = ring.dropped();
+  BackgroundDrain drain;
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    point(Event::kSensorIn, i, static_cast<std::int64_t>(i), 1);
+    benchmark::ClobberMemory();
+    ++i;
+  }
+  tracer.setEnabled(false);
+  state.counters["dropped"] = static_cast<double>(ring.dropped() - dropped0);
+  state.counters["dropped_fraction"] =
+      static_cast<double>(ring.dropped() - dropped0) /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+}
+BENCHMARK(BM_TracepointEnabledBackgroundDrain);
+
+void BM_TracepointAtGivenStamp(benchmark::State& state) {
+  Tracer& tracer = Tracer::instance();
+  ThreadRing& ring = tracer.attachThisThread("bench", kRingRecords);
+  tracer.setEnabled(true);
+  const std::uint64_t dropped0 = ring.dropped();
+  InlineDrain drain(state);
+  std::uint64_t i = 0;
+  const std::int64_t stamp = monotonicNs();
+  for (auto _ : state) {
+    pointAt(stamp + static_cast<std::int64_t>(i), Event::kSensorIn, i, static_cast<std::int64_t>(i), 1);
+    benchmark::ClobberMemory();
+    ++i;
+    drain.maybe();
+  }
+  tracer.setEnabled(false);
+  state.counters["dropped"] = static_cast<double>(ring.dropped() - dropped0);
+}
+BENCHMARK(BM_TracepointAtGivenStamp);
+
+void BM_TracepointDisabled(benchmark::State& state) {
+  Tracer& tracer = Tracer::instance();
+  tracer.attachThisThread("bench", kRingRecords);
+  tracer.setEnabled(false);
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    point(Event::kSensorIn, i, static_cast<std::int64_t>(i), 1);
+    benchmark::ClobberMemory();  // reload the thread-local and the switch every time, as a lone call would
+    ++i;
+  }
+}
+BENCHMARK(BM_TracepointDisabled);
+
+void BM_TracepointUntracedThread(benchmark::State& state) {
+  Tracer& tracer = Tracer::instance();
+  Tracer::detachThisThread();
+  tracer.setEnabled(true);
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    point(Event::kSensorIn, i, static_cast<std::int64_t>(i), 1);
+    benchmark::ClobberMemory();
+    ++i;
+  }
+  tracer.setEnabled(false);
+}
+BENCHMARK(BM_TracepointUntracedThread);
+
+// The executive tracking a fast reference (the set-up of BM_ExecutiveTick in executive_bench.cpp).
+struct Flying {
+  std::unique_ptr<agi::Executive> executive;
+  std::shared_ptr<const agi::Reference> reference;
+};
+
+std::string root() {
+  const char* dir = std::getenv("AGI_SOURCE_DIR");
+  return dir != nullptr ? dir : ".";
+}
+
+Flying startFlying() {
+  using namespace agi;
+  const QuadrotorModel model = QuadrotorModel::fromFile(root() + "/hardware/quads/kingfisher.yaml");
+  auto sim = std::make_unique<Simulator>(
+      Simulator::fromParams(ParamNode::fromFile(root() + "/configs/common/simulator.yaml"), model));
+  sim->reset(QuadState::hoverAt(Vector3(-5.0, 4.5, 0.0)));
+  auto pipeline =
+      Pipeline::fromParams(ParamNode::fromFile(root() + "/configs/common/geometric_pipeline.yaml"), model, sim.get());
+  Flying f;
+  f.executive = std::make_unique<Executive>(ExecutiveParams{}, std::move(sim),
+                                            std::make_unique<Pilot>(PilotParams{}, model, std::move(pipeline)));
+  f.reference = makeMissionReference(
+      ParamNode::fromString("type: polynomial\nwaypoints: [[-5, 4.5, 1.0], [-1.1, -1.6, 3.6], [9.2, 6.6, 1.0], "
+                            "[9.2, -4.0, 1.2], [-5, 4.5, 1.0]]\nv_max: 10\n",
+                            "bench"),
+      model, nullptr);
+  Executive& ex = *f.executive;
+  ex.tick();
+  ex.submit(Task::arm());
+  ex.submit(Task::takeoff());
+  while (ex.pilot().state() != PilotState::kHover) ex.tick();
+  ex.submit(Task::fly(f.reference));
+  return f;
+}
+
+void BM_ExecutiveTickTracing(benchmark::State& state) {
+  const bool traced = state.range(0) != 0;
+  Tracer& tracer = Tracer::instance();
+  ThreadRing& ring = tracer.attachThisThread("bench", kRingRecords);
+  Flying f = startFlying();
+  const std::uint64_t written0 = ring.written();
+  const std::uint64_t dropped0 = ring.dropped();
+  // Traced: as in flight, a TraceWriter drains every 20 ms into a file (which it switches the tracer on for).
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("agi_tick_bench_" + std::to_string(getpid()) + ".agitrace")).string();
+  std::unique_ptr<TraceWriter> writer;
+  if (traced) {
+    writer = std::make_unique<TraceWriter>();
+    writer->start(path);
+  }
+  for (auto _ : state) {
+    if (f.executive->pilot().state() != agi::PilotState::kTracking) {
+      state.PauseTiming();
+      tracer.setEnabled(false);
+      f = startFlying();
+      tracer.setEnabled(traced);
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(f.executive->tick());
+  }
+  if (writer) writer->stop();
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  state.counters["records_per_tick"] = static_cast<double>(ring.written() - written0) /
+                                       static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["dropped"] = static_cast<double>(ring.dropped() - dropped0);
+}
+BENCHMARK(BM_ExecutiveTickTracing)->Arg(0)->Arg(1);
+
+// A race-sized synthetic trace, written once per process.
+const std::string& raceTrace() {
+  static const std::string path = [] {
+    const std::string p = (std::filesystem::temp_directory_path() / ("agi_trace_bench_" + std::to_string(getpid()) +
+                                                                     ".agitrace"))
+                              .string();
+    agi::trace::test::SyntheticFlight f;
+    f.ticks = 12000;
+    std::string error;
+    if (!agi::trace::test::writeSyntheticTrace(p, f, {{"config", "synthetic race"}}, error)) std::abort();
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove(raceTrace(), ec);
+      std::filesystem::remove(raceTrace() + ".json", ec);
+    });
+    return p;
+  }();
+  return path;
+}
+
+void BM_TraceReadRaceTrace(benchmark::State& state) {
+  const std::string& path = raceTrace();
+  std::size_t records = 0;
+  for (auto _ : state) {
+    const TraceData t = TraceReader::read(path);
+    records = t.records.size();
+    benchmark::DoNotOptimize(t.records.data());
+  }
+  state.counters["records"] = static_cast<double>(records);
+  state.counters["file_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+}
+BENCHMARK(BM_TraceReadRaceTrace)->Unit(benchmark::kMillisecond);
+
+void BM_ChromeExportRaceTrace(benchmark::State& state) {
+  const std::string& path = raceTrace();
+  const TraceData t = TraceReader::read(path);
+  const TraceAnalysis a = analyzeTrace(t);
+  ChromeExportResult r;
+  for (auto _ : state) r = exportChromeTrace(t, a, path + ".json");
+  state.counters["events"] = static_cast<double>(r.events);
+  state.counters["bytes"] = static_cast<double>(r.bytes);
+}
+BENCHMARK(BM_ChromeExportRaceTrace)->Unit(benchmark::kMillisecond);
+
+}  // namespace
