@@ -168,8 +168,7 @@ int runReport(const std::vector<std::string>& args, const std::string& source_di
     }
   }
   if (file.empty()) return usage();
-  const TraceData t = trace::TraceReader::read(file, read_options);
-  printWarnings(t);
+  const TraceData t = trace::TraceReader::read(file, read_options);  // warnings: printed in the report's text
   const TraceAnalysis a = trace::analyzeTrace(t);
   std::printf("%s", a.toText(t).c_str());
   if (plots) {

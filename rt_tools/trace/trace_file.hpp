@@ -57,6 +57,8 @@ struct TraceWriterOptions {
   std::uint32_t block_records{4096};///< [1, 1 << 20] records per chunk at most
   bool enable_tracer{true};         ///< start() switches Tracer::instance() on, stop() off
 
+  /// Reads its keys and finish()es the node (unknown keys are errors): a caller that keeps keys of its own in
+  /// the same section (e.g. `enabled`, `file`) reads them first.
   static TraceWriterOptions fromParams(const ParamNode& node);
 };
 
