@@ -4,21 +4,23 @@
 //   BM_SimulatorStepsPerTick: the same two simulator steps alone (the baseline); the difference is the forward
 //                     pass.
 //   BM_ExecutiveTickTraced: BM_ExecutiveTick with every tracepoint of the tick recording (rt_tools/trace) and a
-//                     drain thread emptying the ring as a flight's trace writer does; against BM_ExecutiveTick in the
-//                     same run this is the tracer's overhead (issue 7: at most 3 % of the forward pass).
+//                     TraceWriter draining it into a file every 20 ms, as `agi fly --trace`; against
+//                     BM_ExecutiveTick in the same run this is the tracer's overhead (issue 7: at most 3 % of the
+//                     forward pass). The *EkfNmpcIndi pair: the same on the paper's cascade with simulated sensors.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "executive/executive.hpp"
 #include "executive/mission_reference.hpp"
 #include "modules/core/params.hpp"
+#include "rt_tools/trace/trace_file.hpp"
 #include "rt_tools/trace/tracer.hpp"
 
 namespace {
@@ -63,16 +65,23 @@ Flying startFlying(const std::string& pipeline_file = "geometric_pipeline.yaml",
   return f;
 }
 
-void tickLoop(benchmark::State& state, const std::string& pipeline, bool sensors) {
+/// Ticks while tracking; a restart (take-off again) is not timed and, when traced, not traced either, so that
+/// records_per_tick counts the tracking ticks only.
+void tickLoop(benchmark::State& state, const std::string& pipeline, bool sensors, bool traced = false) {
+  auto& tracer = agi::trace::Tracer::instance();
   Flying f = startFlying(pipeline, sensors);
+  tracer.setEnabled(traced);
   for (auto _ : state) {
     if (f.executive->pilot().state() != agi::PilotState::kTracking) {
       state.PauseTiming();
+      tracer.setEnabled(false);
       f = startFlying(pipeline, sensors);
+      tracer.setEnabled(traced);
       state.ResumeTiming();
     }
     benchmark::DoNotOptimize(f.executive->tick());
   }
+  tracer.setEnabled(false);
   state.counters["ticks_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);
 }
@@ -80,30 +89,23 @@ void tickLoop(benchmark::State& state, const std::string& pipeline, bool sensors
 void BM_ExecutiveTick(benchmark::State& state) { tickLoop(state, "geometric_pipeline.yaml", false); }
 BENCHMARK(BM_ExecutiveTick);
 
-/// tickLoop with the calling thread traced and a drain thread (every 2 ms, as the trace writer).
+/// tickLoop on a traced thread with a TraceWriter draining into a file every 20 ms, as `agi fly --trace` does.
 void tracedTickLoop(benchmark::State& state, const std::string& pipeline, bool sensors) {
   auto& tracer = agi::trace::Tracer::instance();
-  tracer.attachThisThread("bench", std::size_t{1} << 16);
-  tracer.setEnabled(true);
-  std::atomic<bool> stop{false};
-  std::uint64_t drained = 0;
-  std::thread drain([&] {
-    while (!stop.load(std::memory_order_relaxed)) {
-      drained += tracer.drain([](const agi::trace::ThreadRing&, const agi::trace::Record*, std::size_t) {});
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-  });
-  tickLoop(state, pipeline, sensors);
-  stop = true;
-  drain.join();
-  tracer.setEnabled(false);
-  std::uint64_t dropped = 0;
-  tracer.forEachRing([&](const agi::trace::ThreadRing& r) { dropped += r.dropped(); });
-  // Take-off ticks of a restart are in the count too: an approximate figure.
-  state.counters["records_per_tick"] =
-      static_cast<double>(drained) / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
-  state.counters["dropped"] = static_cast<double>(dropped);
-  agi::trace::Tracer::detachThisThread();
+  agi::trace::ThreadRing& ring = tracer.attachThisThread("bench", std::size_t{1} << 20);  // 32 MiB: the bench ticks 1000x faster than 500 Hz
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("agi_executive_bench_" + std::to_string(::getpid()) + ".trace")).string();
+  agi::trace::TraceWriter writer;
+  writer.start(path);
+  const std::uint64_t written0 = ring.written();
+  const std::uint64_t dropped0 = ring.dropped();
+  tickLoop(state, pipeline, sensors, true);
+  writer.stop();
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  state.counters["records_per_tick"] = static_cast<double>(ring.written() - written0) /
+                                       static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters["dropped"] = static_cast<double>(ring.dropped() - dropped0);
 }
 
 void BM_ExecutiveTickTraced(benchmark::State& state) { tracedTickLoop(state, "geometric_pipeline.yaml", false); }

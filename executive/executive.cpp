@@ -139,6 +139,8 @@ const RtSetupReport& Executive::startRealtime(RtLoop::HookFn outer, unsigned out
 
   RtLoopParams lp;
   lp.period_ns = std::llround(period_ * 1e9);
+  // A trace is being written: the loop thread gets a ring (2 MiB: about 6 s of ticks if the drain stalled).
+  if (trace::Tracer::instance().enabled()) lp.trace_capacity = std::size_t{1} << 16;
   lp.thread = params_.rt;
   lp.outer_divisor = outer_divisor;
   loop_ = std::make_unique<RtLoop>(

@@ -9,6 +9,7 @@
 
 #include "executive/input_log.hpp"
 #include "executive/mission_reference.hpp"
+#include "rt_tools/trace/tracer.hpp"
 
 namespace agi {
 namespace {
@@ -50,7 +51,8 @@ std::string FlightSummary::toJson() const {
      << ", \"guard\": " << (guard.empty() ? "null" : jsonString(guard)) << ", \"pipeline_switches\": " << pipeline_switches
      << ", \"ticks\": " << ticks
      << ", \"wall_time_s\": " << jsonNumber(wall_time_s) << ", \"log_dir\": " << jsonString(log_dir)
-     << ", \"inputs\": " << (inputs_file.empty() ? "null" : jsonString(inputs_file)) << "}";
+     << ", \"inputs\": " << (inputs_file.empty() ? "null" : jsonString(inputs_file))
+     << ", \"trace\": " << (trace_file.empty() ? "null" : jsonString(trace_file)) << "}";
   return os.str();
 }
 
@@ -78,8 +80,10 @@ std::string FlightSummary::toText() const {
                 rmse_m, max_err_m, est_rmse_m, est_att_rmse_deg, gates_passed, gates_total, controller.c_str(), timing, max_thrust_n, max_speed_mps, max_speed_mps * 3.6, peak_acc_mps2,
                 peak_acc_mps2 / kGravity, reference_duration_s, flight_time_s, ticks, wall_time_s,
                 wall_time_s > 0.0 ? flight_time_s / wall_time_s : 0.0, log_dir.c_str());
-  if (inputs_file.empty()) return buf;
-  return std::string(buf) + "  inputs: " + inputs_file + " (agi replay " + inputs_file + ")\n";
+  std::string text = buf;
+  if (!inputs_file.empty()) text += "  inputs: " + inputs_file + " (agi replay " + inputs_file + ")\n";
+  if (!trace_file.empty()) text += "  trace: " + trace_file + " (agi trace report " + trace_file + ")\n";
+  return text;
 }
 
 std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::string& pipeline_file) {
@@ -89,6 +93,7 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
   f->config_path_ = path;
   f->pipeline_file_ = pipeline_file;
   f->record_inputs_ = root.get<bool>("record_inputs", false);
+  if (root.has("trace")) f->trace_ = trace::TraceWriterOptions::fromParams(root.child("trace"));
   f->model_ = QuadrotorModel::fromFile(root.getPath("quadrotor"));
   auto simulator = std::make_unique<Simulator>(Simulator::fromParams(root.childOrFile("simulator"), f->model_));
   // Simulated sensors (optional): without them every estimator gets the simulator's true state only.
@@ -252,6 +257,18 @@ FlightSummary Flight::run(const FlightOptions& options) {
                                                ex.params().rate_hz, ex.params().outerDivisor());
     ex.setInputObserver(recorder.get());
   }
+  // The execution trace: the ticking thread's ring (this thread in lockstep; the RT loop attaches its own) drained
+  // by the writer's thread into <out>/flight.trace.
+  std::unique_ptr<trace::TraceWriter> tracer;
+  if (options.trace || trace_) {
+    tracer = std::make_unique<trace::TraceWriter>(trace_.value_or(trace::TraceWriterOptions{}));
+    tracer->setMetadata("config", config_path_);
+    tracer->setMetadata("rate_hz", std::to_string(ex.params().rate_hz));
+    tracer->setMetadata("period_ns", std::to_string(std::llround(ex.period() * 1e9)));
+    tracer->setMetadata("realtime", ex.params().realtime ? "true" : "false");
+    if (!ex.params().realtime) trace::Tracer::instance().attachThisThread("executive");
+    tracer->start(dir + "/flight.trace");
+  }
   const auto wall_start = std::chrono::steady_clock::now();
   if (ex.params().realtime) {
     runRealtime(options);
@@ -260,6 +277,12 @@ FlightSummary Flight::run(const FlightOptions& options) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   FlightSummary summary = summarise(wall);
+  if (tracer) {
+    tracer->setMetadata("overruns", std::to_string(ex.loop() ? ex.loop()->stats().overruns : 0));
+    if (!ex.params().realtime) trace::Tracer::detachThisThread();
+    if (!tracer->stop()) throw std::runtime_error("agi fly: trace: " + tracer->error());
+    summary.trace_file = dir + "/flight.trace";
+  }
   if (recorder) {
     ex.setInputObserver(nullptr);
     recorder->finish();

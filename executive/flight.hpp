@@ -11,6 +11,8 @@
 //   backup_pipeline: optional, the same schema: what the guard switches to (or switch_pipeline asks for)
 //   guard:     optional, see GuardParams (guard.hpp): box, watch, max_speed, max_tilt_deg, max_stale
 //   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout}
+//   trace:     optional {drain_period_ms, block_records}: write the execution trace to <out>/flight.trace
+//              (rt_tools/trace; `agi trace report|export`), as `agi fly --trace` does
 //   record_inputs: optional, false by default: write the pilot's inputs to <out>/flight_inputs.bin for
 //              `agi replay` (input_log.hpp; lockstep flights only), as `agi fly --record-inputs` does
 #include <memory>
@@ -21,6 +23,7 @@
 #include "executive/flight_log.hpp"
 #include "executive/mission.hpp"
 #include "executive/track.hpp"
+#include "rt_tools/trace/trace_file.hpp"
 
 namespace agi {
 
@@ -49,6 +52,7 @@ struct FlightSummary {
   double wall_time_s{0.0};
   std::string log_dir;
   std::string inputs_file;      ///< the input log (empty when not recorded)
+  std::string trace_file;       ///< the execution trace (empty when not traced)
 
   std::string toJson() const;
   std::string toText() const;
@@ -59,6 +63,7 @@ struct FlightOptions {
   std::string out_dir;           ///< where the log goes; empty: out/<config name>
   bool progress{true};           ///< progress lines on stderr
   bool record_inputs{false};     ///< write <out>/flight_inputs.bin (also the configuration's `record_inputs`)
+  bool trace{false};             ///< write <out>/flight.trace (also the configuration's `trace:` section)
 };
 
 class Flight {
@@ -87,6 +92,7 @@ class Flight {
   std::string config_path_;    ///< the file fromFile() read, and the pipeline file that replaced its section
   std::string pipeline_file_;
   bool record_inputs_{false};  ///< the configuration's `record_inputs`
+  std::optional<trace::TraceWriterOptions> trace_;  ///< the configuration's `trace:` section
   QuadrotorModel model_;
   std::unique_ptr<Executive> executive_;
   std::unique_ptr<Mission> mission_;

@@ -15,6 +15,7 @@
 #include "executive/reference_report.hpp"
 #include "executive/replay.hpp"
 #include "executive/rt_bench.hpp"
+#include "executive/trace_command.hpp"
 #include "rt_tools/rt_check.hpp"
 #include "modules/references/sampled_reference.hpp"
 #include "modules/references/trajectory_csv.hpp"
@@ -59,6 +60,8 @@ int runFly(const std::vector<std::string>& args) {
       plot = false;
     } else if (a == "--record-inputs") {
       options.record_inputs = true;
+    } else if (a == "--trace") {
+      options.trace = true;
     } else if (a == "--out") {
       if (i + 1 >= args.size()) {
         std::fprintf(stderr, "agi fly: --out needs a folder\n");
@@ -202,6 +205,7 @@ int runLatencyStand(const std::vector<std::string>& args) {
 }
 
 int runReplay(const std::vector<std::string>& args) { return agi::runReplayCommand(args); }
+int runTrace(const std::vector<std::string>& args) { return agi::runTraceCommand(args, AGI_SOURCE_DIR); }
 
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
@@ -211,9 +215,10 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 9> kSubcommands{{
-    {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR] [--record-inputs]: a simulated flight "
-            "through the executive (--record-inputs: the pilot's inputs to DIR/flight_inputs.bin for agi replay)",
+const std::array<Subcommand, 10> kSubcommands{{
+    {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR] [--record-inputs] [--trace]: a simulated "
+            "flight through the executive (--record-inputs: the pilot's inputs to DIR/flight_inputs.bin for agi replay; "
+            "--trace: the execution trace to DIR/flight.trace for agi trace)",
      &runFly},
     {"plan", "plan CONFIG [--csv FILE] [--dt S]: what the configuration's reference asks of the vehicle; write it as CSV",
      &runPlan},
@@ -233,6 +238,10 @@ const std::array<Subcommand, 9> kSubcommands{{
     {"replay", "replay FILE [--set key.path=value]... [--json]: re-run a recorded flight's pilot on its input log "
                "and check that every command comes out bit-identical (or name the first tick and field that differ)",
      &runReplay},
+    {"trace", "trace export FILE [--format chrome] [-o OUT.json] | trace report FILE [--json] [--plot-dir DIR] "
+              "[--no-plot]: a flight's execution trace as Chrome Trace Event JSON (Perfetto), or its per-stage "
+              "latencies, command-to-thrust times, overruns and drops with plots",
+     &runTrace},
     {"help", "help: this text", &runHelp},
 }};
 
