@@ -6,12 +6,17 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <vector>
 
 #include "executive/flight.hpp"
 #include "executive/thrust_watch.hpp"
+#include "rt_tools/trace/chrome_export.hpp"
+#include "rt_tools/trace/trace_analysis.hpp"
+#include "rt_tools/trace/trace_file.hpp"
 #include "rt_tools/trace/tracer.hpp"
 #include "test_flight_setup.hpp"
+#include "../rt_tools/trace_json_check.hpp"
 
 namespace agi {
 namespace {
@@ -135,6 +140,43 @@ TEST_F(TraceFlight, CommandsReachTheLowLevelControllerAfterTheLinkDelayAndThenTh
     EXPECT_GT(t, received[id]) << "thrust moves after the command arrived";
     EXPECT_LT(t - sent[id], 500'000'000);
   }
+}
+
+// Issue 7's "done when": a race-track flight with tracing on writes a trace, its Chrome export passes the format's
+// schema check, and the report has command-to-thrust figures.
+TEST(TraceFlightFile, TheRaceWritesATraceWhoseExportPassesTheSchemaCheckAndHasCommandToThrust) {
+  trace::Tracer::instance().resetForTest();
+  const auto dir = std::filesystem::temp_directory_path() / "agi_trace_race_test";
+  auto flight = Flight::fromFile(test::sourceDir() + "/configs/race.yaml");
+  FlightOptions options;
+  options.progress = false;
+  options.trace = true;
+  options.out_dir = dir.string();
+  const FlightSummary s = flight->run(options);
+  ASSERT_TRUE(s.completed) << s.failure;
+  ASSERT_EQ(s.trace_file, dir.string() + "/flight.trace");
+
+  const trace::TraceData data = trace::TraceReader::read(s.trace_file);
+  const trace::TraceAnalysis a = trace::analyzeTrace(data);
+  EXPECT_TRUE(a.ring_drops_known);
+  EXPECT_EQ(a.ring_drops, 0u);
+  EXPECT_EQ(a.ticks, s.ticks);
+  const trace::NamedStats* c2t = a.find("command_to_thrust");
+  ASSERT_NE(c2t, nullptr);
+  EXPECT_GT(c2t->stats.count, 1000u);
+  // Direct link: no dead time, first-order motors (33 ms on speed; thrust ~ speed^2 is halfway sooner).
+  EXPECT_GT(c2t->stats.p50_ns, 5'000'000);
+  EXPECT_LT(c2t->stats.p50_ns, 40'000'000);
+
+  const std::string json = (dir / "flight.json").string();
+  const trace::ChromeExportResult r = trace::exportChromeTrace(data, a, json);
+  EXPECT_GT(r.flows, 1000u);
+  std::ifstream in(json);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const trace::test::ChromeCheck check = trace::test::checkChromeTrace(trace::test::JsonParser(text.str()).parse());
+  EXPECT_TRUE(check.problems.empty()) << check.problems.front();
+  EXPECT_EQ(check.flows_started, check.flows_finished);
 }
 
 TEST(ThrustWatch, TimesAFirstOrderStepAtTheFractionAndIgnoresSmallSteps) {
