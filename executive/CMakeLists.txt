@@ -7,8 +7,8 @@ target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_c
 
 # rt_bench counts the RT thread's allocations: the agi program links the counting operator new (one thread-local
 # increment per allocation).
-add_executable(agi main.cpp rt_bench.cpp)
-target_link_libraries(agi PRIVATE agi_executive_lib agi_rt_tools agi_allocation_counter)
+add_executable(agi main.cpp rt_bench.cpp roudi_command.cpp ipc_bench_command.cpp)
+target_link_libraries(agi PRIVATE agi_executive_lib agi_ipc agi_rt_tools agi_allocation_counter)
 target_compile_definitions(agi PRIVATE AGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # moodycamel's queues use std::atomic_thread_fence, which GCC warns ThreadSanitizer cannot model (-Wtsan): the
 # warning is about the library, not our code, and is silenced in the TSan build only.

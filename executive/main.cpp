@@ -11,8 +11,10 @@
 
 #include "executive/compare.hpp"
 #include "executive/flight.hpp"
+#include "executive/ipc_bench_command.hpp"
 #include "executive/latency_stand.hpp"
 #include "executive/reference_report.hpp"
+#include "executive/roudi_command.hpp"
 #include "executive/rt_bench.hpp"
 #include "rt_tools/rt_check.hpp"
 #include "modules/references/sampled_reference.hpp"
@@ -198,6 +200,10 @@ int runLatencyStand(const std::vector<std::string>& args) {
   return agi::runLatencyStandCommand(args, AGI_SOURCE_DIR);
 }
 
+int runRouDi(const std::vector<std::string>& args) { return agi::runRouDiCommand(args); }
+
+int runIpcBench(const std::vector<std::string>& args) { return agi::runIpcBenchCommand(args, AGI_SOURCE_DIR); }
+
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
 struct Subcommand {
@@ -206,7 +212,7 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 8> kSubcommands{{
+const std::array<Subcommand, 10> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR]: a simulated flight through the executive",
      &runFly},
     {"plan", "plan CONFIG [--csv FILE] [--dt S]: what the configuration's reference asks of the vehicle; write it as CSV",
@@ -224,6 +230,12 @@ const std::array<Subcommand, 8> kSubcommands{{
                       "load-cell latency experiment per simulated configuration (or on a CSV t,command,force): "
                       "dead time and first-order lag",
      &runLatencyStand},
+    {"roudi", "roudi [--config FILE] [--wait S] | --status | --print-config: the iceoryx daemon for the processes of "
+              "a flight, until Ctrl-C (configs/iceoryx/roudi.toml)",
+     &runRouDi},
+    {"ipc-bench", "ipc-bench [--json] [--samples N] [--warmup N] [--gap-us US] [--priority P] [--spin] [--out DIR] [--no-plot]: one-way "
+                  "latency of iceoryx topics against a UNIX socket, 256 B to 4 MiB, in one run",
+     &runIpcBench},
     {"help", "help: this text", &runHelp},
 }};
 
