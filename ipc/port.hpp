@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <memory>
 
+#include "ipc/ipc_error.hpp"
+
 namespace iox::popo {
 class UntypedPublisher;
 class UntypedSubscriber;
