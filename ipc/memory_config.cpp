@@ -49,8 +49,8 @@ std::string toRouDiToml(const std::vector<MemPoolSpec>& pools) {
          "# (tests/ipc checks that they agree). How to size a pool: ipc/README.md, \"Sizing RouDi's memory\".\n"
          "# Chunk payload sizes ascend; a sample takes a chunk from the first pool it fits. Shared memory for the\n"
          "# chunks: "
-      << poolBytes(pools) / kMiB
-      << " MiB in /dev/shm (pages are used when first touched), plus iceoryx's 66 MB management segment.\n\n"
+      << (poolBytes(pools) + kMiB / 2) / kMiB
+      << " MiB in /dev/shm, plus iceoryx's 66 MB management segment; RouDi reserves both when it starts.\n\n"
          "[general]\nversion = 1\n\n[[segment]]\n";
   for (const MemPoolSpec& p : pools) {
     out << "\n";

@@ -4,7 +4,7 @@
 //   ipc::Subscriber<ipc::StateEstimate> sub(ipc::topics::kStateEstimate);  // set-up: after Runtime::init
 //   ipc::StateEstimate est;
 //   if (sub.takeNewest(&est)) { ... }                                     // RT: copies the newest, drops older
-//   const std::int64_t age_ns = ipc::monotonicNowNs() - sub.lastHeader().stamp_ns;   // staleness
+//   if (sub.ageNs(ipc::monotonicNowNs()) > max_age_ns) { ... }              // staleness
 //
 //   ipc::Subscriber<ipc::CameraFrame> cam(ipc::topics::kCamera, {.queue_capacity = 2});
 //   if (auto frame = cam.takeNewestView()) { use(frame->data, frame->payload_bytes); }  // zero-copy; the chunk
@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "ipc/message_header.hpp"
@@ -137,6 +138,11 @@ class Subscriber {
   bool connected() const noexcept { return port_.connected(); }
   const SubscriberStats& stats() const noexcept { return stats_; }
   const MessageHeader& lastHeader() const noexcept { return last_; }
+  /// Age at now_ns (monotonicNowNs()) of the newest sample taken so far, from its publish stamp [ns]; INT64_MAX
+  /// before the first. The staleness check of a consumer: ageNs(now) > bound.
+  std::int64_t ageNs(std::int64_t now_ns) const noexcept {
+    return last_.sequence == 0 ? std::numeric_limits<std::int64_t>::max() : now_ns - last_.stamp_ns;
+  }
   /// iceoryx's own flag: its queue dropped a sample since the last call (lost counts them).
   bool hasMissedData() noexcept { return port_.hasMissedData(); }
   detail::SubscriberPort& port() noexcept { return port_; }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <optional>
 
@@ -94,7 +95,11 @@ TEST_F(IpcRealTime, LoanPublishAndTakeDoNotAllocateAndTakesDoNotLock) {
       EXPECT_EQ(loan_publish.allocations, 0u);
       // iceoryx's publish: the port's mutex plus one per subscriber queue (README, "What iceoryx does"); the
       // loan takes none.
-      EXPECT_LE(loan_publish.locks, static_cast<std::size_t>(2 + 2 * kSubscribers)) << i;
+      EXPECT_LE(loan_publish.locks, static_cast<std::size_t>(2 + kSubscribers)) << i;  // measured: 2 + 1 each
+      if (i == 0) {
+        std::printf("loan + publish to %d subscribers: %zu pthread_mutex_lock/trylock calls, %zu allocations\n",
+                    kSubscribers, loan_publish.locks, loan_publish.allocations);
+      }
 
       const Counts take = count([&] { ASSERT_TRUE(a.takeNewest(&out)); });
       EXPECT_EQ(take.allocations, 0u);

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -312,7 +313,11 @@ TEST(IpcPubSub, ALateSubscriberGetsThePublishersHistory) {
     ASSERT_TRUE(pub.publishCopy(m));
   }
   Subscriber<RotorSpeeds> late(topics::kRotorSpeeds, {4, 1});
+  EXPECT_EQ(late.ageNs(monotonicNowNs()), std::numeric_limits<std::int64_t>::max());  // nothing taken yet
   ASSERT_TRUE(test::eventually([&] { return late.takeNewest(&m); }));
+  const std::int64_t now = monotonicNowNs();
+  EXPECT_EQ(late.ageNs(now), now - m.header.stamp_ns);  // the age of the sample taken, from its publish stamp
+  EXPECT_GT(late.ageNs(now), 0);
   EXPECT_EQ(m.t, 3.0);
   EXPECT_EQ(m.header.sequence, 3u);
   EXPECT_FALSE(late.takeNewest(&m));  // nothing new since
