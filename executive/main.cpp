@@ -11,9 +11,11 @@
 
 #include "executive/compare.hpp"
 #include "executive/flight.hpp"
+#include "executive/ipc_bench_command.hpp"
 #include "executive/latency_stand.hpp"
 #include "executive/reference_report.hpp"
 #include "executive/replay.hpp"
+#include "executive/roudi_command.hpp"
 #include "executive/rt_bench.hpp"
 #include "executive/trace_command.hpp"
 #include "rt_tools/rt_check.hpp"
@@ -206,6 +208,9 @@ int runLatencyStand(const std::vector<std::string>& args) {
 
 int runReplay(const std::vector<std::string>& args) { return agi::runReplayCommand(args); }
 int runTrace(const std::vector<std::string>& args) { return agi::runTraceCommand(args, AGI_SOURCE_DIR); }
+int runRouDi(const std::vector<std::string>& args) { return agi::runRouDiCommand(args); }
+
+int runIpcBench(const std::vector<std::string>& args) { return agi::runIpcBenchCommand(args, AGI_SOURCE_DIR); }
 
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
@@ -215,7 +220,7 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 10> kSubcommands{{
+const std::array<Subcommand, 12> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR] [--record-inputs] [--trace]: a simulated "
             "flight through the executive (--record-inputs: the pilot's inputs to DIR/flight_inputs.bin for agi replay; "
             "--trace: the execution trace to DIR/flight.trace for agi trace)",
@@ -242,6 +247,12 @@ const std::array<Subcommand, 10> kSubcommands{{
               "[--no-plot]: a flight's execution trace as Chrome Trace Event JSON (Perfetto), or its per-stage "
               "latencies, command-to-thrust times, overruns and drops with plots",
      &runTrace},
+    {"roudi", "roudi [--config FILE] [--wait S] | --status | --print-config: the iceoryx daemon for the processes of "
+              "a flight, until Ctrl-C (configs/iceoryx/roudi.toml)",
+     &runRouDi},
+    {"ipc-bench", "ipc-bench [--json] [--samples N] [--warmup N] [--gap-us US] [--priority P] [--spin] [--out DIR] [--no-plot]: one-way "
+                  "latency of iceoryx topics against a UNIX socket, 256 B to 4 MiB, in one run",
+     &runIpcBench},
     {"help", "help: this text", &runHelp},
 }};
 
