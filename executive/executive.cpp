@@ -70,6 +70,7 @@ void Executive::feedEstimators(std::int64_t fed_ns) {
   pilot_->addState(simulator_->state());
   vehicle_trace_.sampleIn(fed_ns, trace::SampleKind::kState, simulator_->state().t);
   if (observer_) observer_->measurement(simulator_->state());
+  if (tap_) tap_->measurement(simulator_->state());
   if (!sensors_) return;
   sensors_->drain([this, fed_ns](const auto& sample) {
     using T = std::decay_t<decltype(sample)>;
@@ -84,6 +85,9 @@ void Executive::feedEstimators(std::int64_t fed_ns) {
       vehicle_trace_.sampleIn(fed_ns, trace::SampleKind::kRotorSpeeds, sample.t);
     }  // battery samples: no estimator reads them yet (the telemetry will)
     if (observer_) observer_->measurement(sample);
+    if constexpr (!std::is_same_v<std::decay_t<decltype(sample)>, BatterySample>) {
+      if (tap_) tap_->measurement(sample);
+    }
   });
 }
 
@@ -94,6 +98,7 @@ void Executive::forwardPass(std::uint64_t index, double t) {
   feedEstimators(begin);  // every estimator: primary and backup
   pilot_->tick(t, index % params_.outerDivisor() == 0, id);
   vehicle_trace_.commandSent(pilot_->lastPass().command);
+  if (tap_) tap_->afterTick(index, t, *pilot_, tick_truth_, tick_rotor_speeds_);
   trace::point(trace::Event::kTickEnd, id, trace::simNs(t));
 }
 

@@ -40,6 +40,7 @@
 #include "executive/pilot.hpp"
 #include "executive/rt_loop.hpp"
 #include "executive/rt_queues.hpp"
+#include "executive/tick_tap.hpp"
 #include "executive/vehicle_trace.hpp"
 #include "modules/sim/sensors/sensor_suite.hpp"
 #include "modules/sim/simulator.hpp"
@@ -136,6 +137,12 @@ class Executive {
   void setRealtime(bool realtime) { params_.realtime = realtime; }
   /// Lockstep only: every measurement fed, task applied and tick run is also told to `observer` (the input log
   /// of `agi fly --record-inputs`, input_log.hpp); null: none. startRealtime() refuses while one is set.
+  /// Every measurement fed and every tick run is also told to `tap` (IPC publishing; real-time mode too). Set
+  /// before the first tick (or before startRealtime()); null: none. The tap must outlive the ticks.
+  void setTickTap(TickTap* tap) {
+    if (loop_) throw std::logic_error("Executive::setTickTap: set it before the real-time loop starts");
+    tap_ = tap;
+  }
   void setInputObserver(InputObserver* observer) {
     if (loop_) throw std::logic_error("Executive::setInputObserver: an input observer is lockstep only");
     observer_ = observer;
@@ -209,6 +216,7 @@ class Executive {
   unsigned long ticks_{0};  // the ticking thread's (lockstep caller, or the loop thread)
   std::uint64_t rt_offset_{0};
   InputObserver* observer_{nullptr};
+  TickTap* tap_{nullptr};
 
   // Real-time mode (sized in startRealtime()).
   std::unique_ptr<moodycamel::ConcurrentQueue<TaskRequest>> tasks_;

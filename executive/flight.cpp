@@ -52,7 +52,10 @@ std::string FlightSummary::toJson() const {
      << ", \"ticks\": " << ticks
      << ", \"wall_time_s\": " << jsonNumber(wall_time_s) << ", \"log_dir\": " << jsonString(log_dir)
      << ", \"inputs\": " << (inputs_file.empty() ? "null" : jsonString(inputs_file))
-     << ", \"trace\": " << (trace_file.empty() ? "null" : jsonString(trace_file)) << "}";
+     << ", \"trace\": " << (trace_file.empty() ? "null" : jsonString(trace_file))
+     << ", \"ipc_processes\": " << (ipc_processes.empty() ? "null" : jsonString(ipc_processes))
+     << ", \"ipc_estimates\": " << ipc_estimates << ", \"ipc_stale_ticks\": " << ipc_stale_ticks
+     << ", \"returns_to_primary\": " << returns_to_primary << "}";
   return os.str();
 }
 
@@ -83,6 +86,10 @@ std::string FlightSummary::toText() const {
   std::string text = buf;
   if (!inputs_file.empty()) text += "  inputs: " + inputs_file + " (agi replay " + inputs_file + ")\n";
   if (!trace_file.empty()) text += "  trace: " + trace_file + " (agi trace report " + trace_file + ")\n";
+  if (!ipc_processes.empty()) {
+    text += "  ipc: " + ipc_processes + "; estimates taken " + std::to_string(ipc_estimates) + ", stale ticks " +
+            std::to_string(ipc_stale_ticks) + ", returns to the primary " + std::to_string(returns_to_primary) + "\n";
+  }
   return text;
 }
 
@@ -94,6 +101,8 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
   f->pipeline_file_ = pipeline_file;
   f->record_inputs_ = root.get<bool>("record_inputs", false);
   if (root.has("trace")) f->trace_ = trace::TraceWriterOptions::fromParams(root.child("trace"));
+  // IPC first: the daemon and this process's registration must exist before a pipeline subscribes.
+  if (root.has("ipc")) f->ipc_ = std::make_unique<IpcSession>(IpcSessionParams::fromParams(root.child("ipc")));
   f->model_ = QuadrotorModel::fromFile(root.getPath("quadrotor"));
   auto simulator = std::make_unique<Simulator>(Simulator::fromParams(root.childOrFile("simulator"), f->model_));
   // Simulated sensors (optional): without them every estimator gets the simulator's true state only.
@@ -145,6 +154,16 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
   if (sensors) {
     sensors->reset();
     f->executive_->setSensors(std::move(sensors));
+  }
+  if (f->ipc_) {
+    IpcTapOptions tap;
+    tap.sensors = f->ipc_->params().publish_sensors;
+    tap.commands = f->ipc_->params().publish_commands;
+    tap.telemetry = f->ipc_->params().publish_telemetry;
+    tap.instance = f->ipc_->params().instance.c_str();
+    f->ipc_tap_ = std::make_unique<IpcTap>(tap);
+    f->executive_->setTickTap(f->ipc_tap_.get());
+    f->ipc_estimator_ = dynamic_cast<IpcEstimator*>(&f->executive_->pilot().primary().estimator());
   }
   f->mission_ = std::make_unique<Mission>(mission_params, std::move(reference));
   // Room for the whole mission at the tick rate: the log never reallocates during the flight.
@@ -212,9 +231,11 @@ void Flight::runRealtime(const FlightOptions& options) {
       }
     });
   };
+  double fresh_since = -1.0;  // monotonic [s] since the IPC estimator's estimates are fresh again after a trip
   while (!mission_->done()) {
     drain();
     mission_->update(ex);
+    if (ipc_) superviseIpc(&fresh_since);
     if (!ex.realtimeRunning()) {  // the tick ended the loop: a crash
       mission_->update(ex);
       break;
@@ -237,6 +258,27 @@ void Flight::runRealtime(const FlightOptions& options) {
   }
 }
 
+void Flight::superviseIpc(double* fresh_since) {
+  ipc_->poll();  // restarts a process that died (restart_after)
+  const double after = ipc_->params().return_to_primary_after;
+  if (ipc_estimator_ == nullptr || after <= 0.0) return;
+  const std::int64_t now_ns = ipc::monotonicNowNs();
+  const double now = static_cast<double>(now_ns) * 1e-9;
+  const ExecutiveStatus st = executive_->status();
+  const bool fresh = ipc_estimator_->fresh(now_ns);
+  if (st.pipeline != PipelineId::kBackup || st.guard != GuardTrip::kStale || st.pilot != PilotState::kBackup ||
+      !fresh) {
+    *fresh_since = -1.0;
+    return;
+  }
+  if (*fresh_since < 0.0) *fresh_since = now;
+  if (now - *fresh_since < after) return;
+  // The process is back and has been publishing for `after` s: the primary pipeline flies again (the pilot
+  // refuses while its estimate would trip the guard at once; then this is tried again).
+  if (executive_->submit(Task::switchPipeline(PipelineId::kPrimary)).accepted) ++returns_to_primary_;
+  *fresh_since = -1.0;
+}
+
 void Flight::progress(const TickTelemetry& r) const {
   std::fprintf(stderr, "[agi fly] t = %6.2f s  pilot %-8s  p = (%6.2f, %6.2f, %5.2f)  |v| = %5.2f m/s\n", r.t,
                toString(r.pilot), r.truth.p.x(), r.truth.p.y(), r.truth.p.z(), r.truth.v.norm());
@@ -256,6 +298,13 @@ FlightSummary Flight::run(const FlightOptions& options) {
                                                RecordedConfig::collect(config_path_, pipeline_file_),
                                                ex.params().rate_hz, ex.params().outerDivisor());
     ex.setInputObserver(recorder.get());
+  }
+  if (ipc_) {
+    if (!ex.params().realtime) {
+      throw ConfigError(config_path_ + ": ipc: a flight with other processes runs in real time (executive.realtime: "
+                        "true, or agi fly --realtime): in lockstep the simulation outruns them");
+    }
+    ipc_->startProcesses(dir);
   }
   // The execution trace: the ticking thread's ring (this thread in lockstep; the RT loop attaches its own) drained
   // by the writer's thread into <out>/flight.trace.
@@ -277,6 +326,19 @@ FlightSummary Flight::run(const FlightOptions& options) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   FlightSummary summary = summarise(wall);
+  if (ipc_) {
+    ipc_->stopProcesses();
+    for (const IpcProcessInfo& p : ipc_->processes()) {
+      if (!summary.ipc_processes.empty()) summary.ipc_processes += "; ";
+      summary.ipc_processes += p.name + ": " + std::to_string(p.starts) + (p.starts == 1 ? " start" : " starts");
+      if (!p.last_exit.empty()) summary.ipc_processes += " (last death: " + p.last_exit + ")";
+    }
+    if (ipc_estimator_) {
+      summary.ipc_estimates = ipc_estimator_->health().received.load();
+      summary.ipc_stale_ticks = ipc_estimator_->health().stale_ticks.load();
+    }
+    summary.returns_to_primary = returns_to_primary_;
+  }
   if (tracer) {
     tracer->setMetadata("overruns", std::to_string(ex.loop() ? ex.loop()->stats().overruns : 0));
     if (!ex.params().realtime) trace::Tracer::detachThisThread();

@@ -11,6 +11,8 @@
 //   backup_pipeline: optional, the same schema: what the guard switches to (or switch_pipeline asks for)
 //   guard:     optional, see GuardParams (guard.hpp): box, watch, max_speed, max_tilt_deg, max_stale
 //   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout}
+//   ipc:       optional, see ipc_session.hpp: the iceoryx daemon, the processes beside the flight (an external
+//              estimator: a pipeline's `estimator: {type: ipc}`), what the tick publishes; real-time flights only
 //   trace:     optional {drain_period_ms, block_records}: write the execution trace to <out>/flight.trace
 //              (rt_tools/trace; `agi trace report|export`), as `agi fly --trace` does
 //   record_inputs: optional, false by default: write the pilot's inputs to <out>/flight_inputs.bin for
@@ -21,6 +23,9 @@
 
 #include "executive/executive.hpp"
 #include "executive/flight_log.hpp"
+#include "executive/ipc_estimator.hpp"
+#include "executive/ipc_session.hpp"
+#include "executive/ipc_tap.hpp"
 #include "executive/mission.hpp"
 #include "executive/track.hpp"
 #include "rt_tools/trace/trace_file.hpp"
@@ -53,6 +58,11 @@ struct FlightSummary {
   std::string log_dir;
   std::string inputs_file;      ///< the input log (empty when not recorded)
   std::string trace_file;       ///< the execution trace (empty when not traced)
+  // IPC flights (ipc: section): the processes beside the flight and the primary's IPC estimator.
+  std::string ipc_processes;    ///< "estimator: 2 starts (last: killed by signal 9 (Killed)); ..." (empty: none)
+  std::uint64_t ipc_estimates{0};     ///< estimates taken from the other process
+  std::uint64_t ipc_stale_ticks{0};   ///< ticks that found the newest one older than max_age
+  unsigned returns_to_primary{0};     ///< switch_pipeline(primary) after a stale trip, once estimates were fresh
 
   std::string toJson() const;
   std::string toText() const;
@@ -79,15 +89,24 @@ class Flight {
   Executive& executive() { return *executive_; }
   const Reference& reference() const { return mission_->reference(); }
   const QuadrotorModel& model() const { return model_; }
+  /// The IPC set-up (ipc: section), or null.
+  IpcSession* ipcSession() { return ipc_.get(); }
 
  private:
   Flight() = default;
   FlightSummary summarise(double wall_time_s) const;
   void runLockstep(const FlightOptions& options);
   void runRealtime(const FlightOptions& options);
+  /// Non-RT, from the real-time run's loop: restarts dead processes, returns to the primary pipeline.
+  void superviseIpc(double* fresh_since);
   void progress(const TickTelemetry& row) const;
   static FlightLogRow logRow(const TickTelemetry& row);
 
+  // Declared first, destroyed last: the executive's ports (IPC estimator, tap) go before the runtime and RouDi.
+  std::unique_ptr<IpcSession> ipc_;
+  std::unique_ptr<IpcTap> ipc_tap_;
+  IpcEstimator* ipc_estimator_{nullptr};  ///< the primary pipeline's, when it is `type: ipc`
+  unsigned returns_to_primary_{0};
   std::string name_;
   std::string config_path_;    ///< the file fromFile() read, and the pipeline file that replaced its section
   std::string pipeline_file_;

@@ -1,5 +1,6 @@
 #include "executive/pipeline.hpp"
 
+#include "executive/ipc_estimator.hpp"
 #include "modules/bridges/bridge_registry.hpp"
 #include "modules/controllers/controller_registry.hpp"
 #include "modules/controllers/inner/inner_controller_registry.hpp"
@@ -33,7 +34,11 @@ std::string Pipeline::cascadeName() const {
 
 std::unique_ptr<Pipeline> Pipeline::fromParams(const ParamNode& node, const QuadrotorModel& model,
                                                Simulator* simulator, double period) {
-  auto estimator = makeEstimator(node.child("estimator"), model);
+  // `type: ipc` is the executive's (its estimates come from another process over iceoryx: ipc_estimator.hpp).
+  const ParamNode estimator_node = node.child("estimator");
+  auto estimator = estimator_node.has("type") && estimator_node.get<std::string>("type") == "ipc"
+                       ? makeIpcEstimator(estimator_node)
+                       : makeEstimator(estimator_node, model);
   auto sampler = makeSampler(node.child("sampler"));
   auto controller = makeController(node.child("controller"), model);
   std::unique_ptr<InnerController> inner;

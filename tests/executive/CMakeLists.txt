@@ -78,3 +78,9 @@ add_test(NAME Agi.ReplayWithAChangedGainNamesTheFirstTickAndField
 set_tests_properties(Agi.ReplayWithAChangedGainNamesTheFirstTickAndField PROPERTIES
                      PASS_REGULAR_EXPRESSION "replay: first difference at tick [0-9]+ \\(t = [0-9.]+ s, pilot TAKEOFF\\): command\\.thrusts\\[[0-3]\\] recorded .* replayed .*replay: [0-9]+ of [0-9]+ ticks differ"
                      TIMEOUT 120 FIXTURES_REQUIRED hover_inputs)
+
+# A real-time flight on an estimator in another process; kill -9 of it mid-flight (iceoryx: serialised with the
+# other iceoryx tests; it spawns `agi roudi` and `agi estimator`).
+agi_add_iceoryx_test(NAME ipc_flight_test SOURCES ipc_flight_test.cpp LIBS agi_executive_lib)
+target_compile_definitions(ipc_flight_test PRIVATE AGI_BINARY_PATH="$<TARGET_FILE:agi>")
+add_dependencies(ipc_flight_test agi)
