@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "executive/compare.hpp"
+#include "executive/estimator_process.hpp"
 #include "executive/flight.hpp"
 #include "executive/ipc_bench_command.hpp"
 #include "executive/latency_stand.hpp"
@@ -209,6 +210,7 @@ int runLatencyStand(const std::vector<std::string>& args) {
 int runReplay(const std::vector<std::string>& args) { return agi::runReplayCommand(args); }
 int runTrace(const std::vector<std::string>& args) { return agi::runTraceCommand(args, AGI_SOURCE_DIR); }
 int runRouDi(const std::vector<std::string>& args) { return agi::runRouDiCommand(args); }
+int runEstimator(const std::vector<std::string>& args) { return agi::runEstimatorCommand(args); }
 
 int runIpcBench(const std::vector<std::string>& args) { return agi::runIpcBenchCommand(args, AGI_SOURCE_DIR); }
 
@@ -220,7 +222,7 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 12> kSubcommands{{
+const std::array<Subcommand, 13> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR] [--record-inputs] [--trace]: a simulated "
             "flight through the executive (--record-inputs: the pilot's inputs to DIR/flight_inputs.bin for agi replay; "
             "--trace: the execution trace to DIR/flight.trace for agi trace)",
@@ -253,6 +255,9 @@ const std::array<Subcommand, 12> kSubcommands{{
     {"ipc-bench", "ipc-bench [--json] [--samples N] [--warmup N] [--gap-us US] [--priority P] [--spin] [--out DIR] [--no-plot]: one-way "
                   "latency of iceoryx topics against a UNIX socket, 256 B to 4 MiB, in one run",
      &runIpcBench},
+    {"estimator", "estimator CONFIG [--name NAME] [--instance INSTANCE] [--quiet]: an EKF in its own process on the "
+                  "executive's sensor topics, publishing state_estimate (configs/estimators/ekf_imu.yaml; needs agi roudi)",
+     &runEstimator},
     {"help", "help: this text", &runHelp},
 }};
 

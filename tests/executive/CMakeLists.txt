@@ -78,3 +78,10 @@ add_test(NAME Agi.ReplayWithAChangedGainNamesTheFirstTickAndField
 set_tests_properties(Agi.ReplayWithAChangedGainNamesTheFirstTickAndField PROPERTIES
                      PASS_REGULAR_EXPRESSION "replay: first difference at tick [0-9]+ \\(t = [0-9.]+ s, pilot TAKEOFF\\): command\\.thrusts\\[[0-3]\\] recorded .* replayed .*replay: [0-9]+ of [0-9]+ ticks differ"
                      TIMEOUT 120 FIXTURES_REQUIRED hover_inputs)
+
+# `agi estimator` as a process (RouDi as `agi roudi`): estimates of a simulated circle against the truth, a kill -9
+# and restart under the same name, configuration errors, no RouDi. Every test carries RESOURCE_LOCK iceoryx.
+agi_add_iceoryx_test(NAME estimator_process_test SOURCES estimator_process_test.cpp
+                     LIBS agi_executive_lib agi_ipc agi_rt_tools)
+target_compile_definitions(estimator_process_test PRIVATE AGI_BINARY="$<TARGET_FILE:agi>")
+add_dependencies(estimator_process_test agi)
