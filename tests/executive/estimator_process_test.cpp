@@ -298,8 +298,8 @@ TEST_F(AgiEstimator, EstimatesOfACircleTrackTheTruth) {
   // 1 estimate per 500 Hz tick after the first pose; a few coalesced when the machine is busy.
   EXPECT_GT(c.estimates, 1000);
   EXPECT_GT(c.compared, 900);
-  EXPECT_LT(c.max_error, 0.03);
-  EXPECT_LT(c.rmse(), 0.01);
+  EXPECT_LT(c.max_error, 0.01);  // motion capture: 1 mm noise
+  EXPECT_LT(c.rmse(), 0.003);
   EXPECT_EQ(exec.firstSequence(), 1u);
   ::kill(child.process.pid(), SIGTERM);
   ASSERT_TRUE(child.process.waitFor(10.0));
@@ -311,6 +311,30 @@ TEST_F(AgiEstimator, EstimatesOfACircleTrackTheTruth) {
   EXPECT_NE(err.find("imu batches ("), std::string::npos) << err;
 }
 
+TEST_F(AgiEstimator, AtAFixedRateFewerEstimatesStillTrackTheTruth) {
+  rt::TempDir dir("agi_estimator_rate");
+  const std::string file = dir.file("ekf_imu_50hz.yaml");
+  std::ofstream(file) << "quadrotor: " << test::sourcePath("hardware/quads/kingfisher.yaml")
+                      << "\nestimator: {type: ekf_imu}\npublish: 50\n";
+  ExecutiveSide exec;
+  EstimatorChild child;
+  child.start(ipc::Runtime::uniqueName("agi-estimator-rate"), file);
+  ASSERT_TRUE(eventually([&] { return exec.connected() || !child.process.running(); }, 10.0)) << child.err();
+  exec.check(static_cast<std::uint32_t>(child.process.pid()), 0.5);
+  exec.streamUntil(2.0);  // 1 s of wall time: about 50 estimates for 1000 batches
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  exec.takeEstimates();
+  const auto c = exec.checked;
+  std::printf("50 Hz: %d estimates for 1000 imu batches, %d compared: RMSE %.4f m, max %.4f m\n", c.estimates,
+              c.compared, c.rmse(), c.max_error);
+  EXPECT_GT(c.compared, 10);
+  EXPECT_LT(c.estimates, 500);
+  EXPECT_LT(c.max_error, 0.01);
+  ::kill(child.process.pid(), SIGTERM);
+  ASSERT_TRUE(child.process.waitFor(10.0));
+  EXPECT_EQ(child.process.exitCode(), 0) << child.err();
+}
+
 TEST_F(AgiEstimator, AfterKillNineTheSameNameRestartsAndReconverges) {
   ExecutiveSide exec;
   const std::string name = ipc::Runtime::uniqueName("agi-estimator-restart");
@@ -319,7 +343,7 @@ TEST_F(AgiEstimator, AfterKillNineTheSameNameRestartsAndReconverges) {
   exec.check(static_cast<std::uint32_t>(first.process.pid()), 1.0);
   exec.streamUntil(2.0);
   EXPECT_GT(exec.checked.compared, 200);
-  EXPECT_LT(exec.checked.max_error, 0.03);
+  EXPECT_LT(exec.checked.max_error, 0.01);
   ::kill(first.process.pid(), SIGKILL);
   ASSERT_TRUE(first.process.waitFor(10.0));
 
@@ -333,15 +357,20 @@ TEST_F(AgiEstimator, AfterKillNineTheSameNameRestartsAndReconverges) {
   ASSERT_GT(exec.checked.estimates, 0) << second.err();
   const double to_first = secondsSince(second.started, exec.firstEstimateWall());
   const double first_t = exec.firstT();
+  // It starts on the first pose at rest (v = 0) while the vehicle flies at 5 m/s: the first 0.5 s converge.
+  exec.check(static_cast<std::uint32_t>(second.process.pid()), first_t);
+  exec.streamUntil(first_t + 0.5);
+  const auto early = exec.checked;
   exec.check(static_cast<std::uint32_t>(second.process.pid()), first_t + 0.5);
   exec.streamUntil(first_t + 2.0);
   const auto c = exec.checked;
-  std::printf("restart: first estimate %.3f s after the start (sim t %.3f s, %.3f s after the kill), then %d "
-              "compared from 0.5 s later: RMSE %.4f m, max %.4f m\n",
-              to_first, first_t, first_t - restart_t, c.compared, c.rmse(), c.max_error);
+  std::printf("restart: first estimate %.3f s after the start (sim t %.3f s, %.3f s after the kill); first 0.5 s: "
+              "max %.4f m; then %d compared: RMSE %.4f m, max %.4f m\n",
+              to_first, first_t, first_t - restart_t, early.max_error, c.compared, c.rmse(), c.max_error);
   EXPECT_EQ(exec.firstSequence(), 1u);  // a new publisher: its own sequence from 1
   EXPECT_GT(c.compared, 400);
-  EXPECT_LT(c.max_error, 0.03);
+  EXPECT_LT(early.max_error, 0.05);
+  EXPECT_LT(c.max_error, 0.01);
   ::kill(second.process.pid(), SIGINT);
   ASSERT_TRUE(second.process.waitFor(10.0));
   EXPECT_EQ(second.process.exitCode(), 0) << second.err();
