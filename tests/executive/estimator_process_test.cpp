@@ -277,8 +277,8 @@ class AgiEstimator : public ::testing::Test {
   void SetUp() override { RouDiEnvironment::instance->ensureStarted(); }
 
   /// Starts the estimator and waits until it is connected both ways.
-  void startEstimator(EstimatorChild& child, ExecutiveSide& exec, const std::string& name) {
-    child.start(name);
+  void startEstimator(EstimatorChild& child, ExecutiveSide& exec, const std::string& name, bool quiet = true) {
+    child.start(name, config(), quiet);
     ASSERT_TRUE(eventually([&] { return exec.connected() || !child.process.running(); }, 10.0)) << child.err();
     ASSERT_TRUE(child.process.running()) << child.process.exitDescription() << ": " << child.err();
   }
@@ -287,7 +287,7 @@ class AgiEstimator : public ::testing::Test {
 TEST_F(AgiEstimator, EstimatesOfACircleTrackTheTruth) {
   ExecutiveSide exec;
   EstimatorChild child;
-  startEstimator(child, exec, ipc::Runtime::uniqueName("agi-estimator-circle"));
+  startEstimator(child, exec, ipc::Runtime::uniqueName("agi-estimator-circle"), /*quiet=*/false);
   exec.check(static_cast<std::uint32_t>(child.process.pid()), 1.0);
   exec.streamUntil(4.0);  // 2 s of ramp, 2 s at 5 m/s
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -309,6 +309,7 @@ TEST_F(AgiEstimator, EstimatesOfACircleTrackTheTruth) {
   EXPECT_NE(err.find("agi estimator: stopped by SIGTERM"), std::string::npos) << err;
   EXPECT_NE(err.find(" 0 publish failures"), std::string::npos) << err;
   EXPECT_NE(err.find("imu batches ("), std::string::npos) << err;
+  EXPECT_NE(err.find("ekf_imu on instance agi0"), std::string::npos) << err;  // the start line (not --quiet)
 }
 
 TEST_F(AgiEstimator, AtAFixedRateFewerEstimatesStillTrackTheTruth) {
