@@ -84,3 +84,9 @@ set_tests_properties(Agi.ReplayWithAChangedGainNamesTheFirstTickAndField PROPERT
 agi_add_iceoryx_test(NAME ipc_flight_test SOURCES ipc_flight_test.cpp LIBS agi_executive_lib)
 target_compile_definitions(ipc_flight_test PRIVATE AGI_BINARY_PATH="$<TARGET_FILE:agi>")
 add_dependencies(ipc_flight_test agi)
+# `agi estimator` as a process (RouDi as `agi roudi`): estimates of a simulated circle against the truth, a kill -9
+# and restart under the same name, configuration errors, no RouDi. Every test carries RESOURCE_LOCK iceoryx.
+agi_add_iceoryx_test(NAME estimator_process_test SOURCES estimator_process_test.cpp
+                     LIBS agi_executive_lib agi_ipc agi_rt_tools)
+target_compile_definitions(estimator_process_test PRIVATE AGI_BINARY="$<TARGET_FILE:agi>")
+add_dependencies(estimator_process_test agi)
