@@ -2,9 +2,11 @@
 add_library(agi_executive_lib STATIC
   pipeline.cpp guard.cpp pilot.cpp moves.cpp executive.cpp mission.cpp mission_reference.cpp track.cpp
   flight_log.cpp flight.cpp compare.cpp reference_report.cpp rt_thread.cpp rt_loop.cpp latency_stand.cpp
-  vehicle_trace.cpp input_log.cpp replay.cpp trace_command.cpp)
+  vehicle_trace.cpp input_log.cpp replay.cpp trace_command.cpp
+  camera_process.cpp perception_process.cpp detection_monitor.cpp)
 target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_controllers agi_bridges agi_sim
-                                               agi_references agi_rt_tools agi_core agi_concurrentqueue Threads::Threads)
+                                               agi_references agi_rt_tools agi_ipc agi_perception agi_core
+                                               agi_concurrentqueue Threads::Threads)
 
 # rt_bench counts the RT thread's allocations: the agi program links the counting operator new (one thread-local
 # increment per allocation).

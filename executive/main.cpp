@@ -9,10 +9,12 @@
 #include <string_view>
 #include <vector>
 
+#include "executive/camera_process.hpp"
 #include "executive/compare.hpp"
 #include "executive/flight.hpp"
 #include "executive/ipc_bench_command.hpp"
 #include "executive/latency_stand.hpp"
+#include "executive/perception_process.hpp"
 #include "executive/reference_report.hpp"
 #include "executive/replay.hpp"
 #include "executive/roudi_command.hpp"
@@ -212,6 +214,10 @@ int runRouDi(const std::vector<std::string>& args) { return agi::runRouDiCommand
 
 int runIpcBench(const std::vector<std::string>& args) { return agi::runIpcBenchCommand(args, AGI_SOURCE_DIR); }
 
+int runCamera(const std::vector<std::string>& args) { return agi::runCameraCommand(args); }
+
+int runPerception(const std::vector<std::string>& args) { return agi::runPerceptionCommand(args); }
+
 int runHelp(const std::vector<std::string>& /*args*/) { return usage(stdout); }
 
 struct Subcommand {
@@ -220,7 +226,7 @@ struct Subcommand {
   int (*run)(const std::vector<std::string>& args);
 };
 
-const std::array<Subcommand, 12> kSubcommands{{
+const std::array<Subcommand, 14> kSubcommands{{
     {"fly", "fly CONFIG [--json] [--realtime] [--quiet] [--no-plot] [--out DIR] [--record-inputs] [--trace]: a simulated "
             "flight through the executive (--record-inputs: the pilot's inputs to DIR/flight_inputs.bin for agi replay; "
             "--trace: the execution trace to DIR/flight.trace for agi trace)",
@@ -253,6 +259,12 @@ const std::array<Subcommand, 12> kSubcommands{{
     {"ipc-bench", "ipc-bench [--json] [--samples N] [--warmup N] [--gap-us US] [--priority P] [--spin] [--out DIR] [--no-plot]: one-way "
                   "latency of iceoryx topics against a UNIX socket, 256 B to 4 MiB, in one run",
      &runIpcBench},
+    {"camera", "camera CONFIG [--duration S] [--json]: synthetic depth frames of the track's gates from the pose in the "
+               "executive's telemetry, on the camera topic (configs/perception/*.yaml)",
+     &runCamera},
+    {"perception", "perception CONFIG [--duration S] [--json]: gate detections in the camera frames (zero-copy), on "
+                   "the detections topic; counts and latency on exit",
+     &runPerception},
     {"help", "help: this text", &runHelp},
 }};
 

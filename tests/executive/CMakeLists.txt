@@ -78,3 +78,10 @@ add_test(NAME Agi.ReplayWithAChangedGainNamesTheFirstTickAndField
 set_tests_properties(Agi.ReplayWithAChangedGainNamesTheFirstTickAndField PROPERTIES
                      PASS_REGULAR_EXPRESSION "replay: first difference at tick [0-9]+ \\(t = [0-9.]+ s, pilot TAKEOFF\\): command\\.thrusts\\[[0-3]\\] recorded .* replayed .*replay: [0-9]+ of [0-9]+ ticks differ"
                      TIMEOUT 120 FIXTURES_REQUIRED hover_inputs)
+
+# `agi camera` and `agi perception` as child processes around an `agi roudi` child, watched by DetectionMonitor
+# (and the pieces without IPC). RESOURCE_LOCK iceoryx via agi_add_iceoryx_test (tests/ipc/CMakeLists.txt).
+agi_add_iceoryx_test(NAME perception_process_test SOURCES perception_process_test.cpp
+                     LIBS agi_executive_lib agi_ipc agi_rt_tools)
+target_compile_definitions(perception_process_test PRIVATE AGI_BINARY="$<TARGET_FILE:agi>")
+add_dependencies(perception_process_test agi)
