@@ -33,6 +33,11 @@ std::string sourceDir() {
   return env != nullptr ? env : AGI_SOURCE_DIR_DEFAULT;
 }
 std::string config640() { return sourceDir() + "/configs/perception/race_640.yaml"; }
+/// The processes' configuration: race_640, or AGI_PERCEPTION_CONFIG (e.g. race_1080.yaml for its figures).
+std::string processConfig() {
+  const char* env = std::getenv("AGI_PERCEPTION_CONFIG");
+  return env != nullptr ? env : config640();
+}
 std::string config1080() { return sourceDir() + "/configs/perception/race_1080.yaml"; }
 
 std::string slurp(const std::string& path) {
@@ -207,7 +212,7 @@ class PerceptionProcesses : public ::testing::Test {
     roudi_.terminate(10.0);
   }
   bool startPerception(std::string* error) {
-    return perception_.start({AGI_BINARY, "perception", config640(), "--json"}, dir_.file("perception.out"),
+    return perception_.start({AGI_BINARY, "perception", processConfig(), "--json"}, dir_.file("perception.out"),
                              dir_.file("perception.err"), *error);
   }
   template <class F>
@@ -262,10 +267,10 @@ class FakeExecutive {
 };
 
 TEST_F(PerceptionProcesses, DetectionsFollowTheCameraRateGoStaleWhenPerceptionDiesAndResume) {
-  const CameraSetup setup = CameraSetup::fromFile(config640());
+  const CameraSetup setup = CameraSetup::fromFile(processConfig());
   ASSERT_TRUE(ipc::Runtime::init(ipc::Runtime::uniqueName("perception-test")).ok());
   std::string error;
-  ASSERT_TRUE(camera_.start({AGI_BINARY, "camera", config640(), "--json"}, dir_.file("camera.out"),
+  ASSERT_TRUE(camera_.start({AGI_BINARY, "camera", processConfig(), "--json"}, dir_.file("camera.out"),
                             dir_.file("camera.err"), error))
       << error;
   ASSERT_TRUE(startPerception(&error)) << error;
