@@ -90,3 +90,9 @@ agi_add_iceoryx_test(NAME estimator_process_test SOURCES estimator_process_test.
                      LIBS agi_executive_lib agi_ipc agi_rt_tools)
 target_compile_definitions(estimator_process_test PRIVATE AGI_BINARY="$<TARGET_FILE:agi>")
 add_dependencies(estimator_process_test agi)
+# `agi camera` and `agi perception` as child processes around an `agi roudi` child, watched by DetectionMonitor
+# (and the pieces without IPC). RESOURCE_LOCK iceoryx via agi_add_iceoryx_test (tests/ipc/CMakeLists.txt).
+agi_add_iceoryx_test(NAME perception_process_test SOURCES perception_process_test.cpp
+                     LIBS agi_executive_lib agi_ipc agi_rt_tools)
+target_compile_definitions(perception_process_test PRIVATE AGI_BINARY="$<TARGET_FILE:agi>")
+add_dependencies(perception_process_test agi)
