@@ -24,7 +24,11 @@ std::string selfExecutable() {
   if (const char* env = std::getenv("AGI_BINARY"); env != nullptr && *env != '\0') return env;
   std::error_code ec;
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("agi") : p.string();
+  if (ec || p.filename() != "agi") {
+    throw ConfigError("ipc: this program is not `agi` (" + p.string() +
+                      "): set AGI_BINARY to the agi program that runs the daemon and the processes");
+  }
+  return p.string();
 }
 
 }  // namespace
@@ -77,6 +81,14 @@ IpcSessionParams IpcSessionParams::fromParams(const ParamNode& node) {
 }
 
 IpcSession::IpcSession(IpcSessionParams params) : params_(std::move(params)), agi_(selfExecutable()) {
+  // iceoryx 2.0's runtime registers once per process and cannot register again with another RouDi.
+  static bool registered_before = false;
+  if (registered_before) {
+    throw ConfigError("ipc: one IPC flight per process (iceoryx's runtime cannot register twice): run another "
+                      "`agi fly`");
+  }
+  registered_before = true;
+  ::setenv("AGI_EXIT_WITH_PARENT", "1", 1);  // the processes started here die with this one (executive/main.cpp)
   const ipc::DaemonStatus st = ipc::daemonStatus();
   switch (params_.roudi) {
     case IpcSessionParams::RouDiMode::kExternal:

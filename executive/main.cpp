@@ -1,4 +1,7 @@
 // agi: the command-line entry of the flight stack. Subcommands are a table, not an if/else chain.
+#include <sys/prctl.h>
+
+#include <csignal>
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -282,6 +285,12 @@ int usage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A process that a flight started (ipc_session.hpp sets AGI_EXIT_WITH_PARENT for its children) stops when the
+  // flight's process dies, even by kill -9 or abort: no daemon or estimator outlives the flight that needed it.
+  if (const char* v = std::getenv("AGI_EXIT_WITH_PARENT"); v != nullptr && std::strcmp(v, "1") == 0) {
+    ::unsetenv("AGI_EXIT_WITH_PARENT");  // not inherited further
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  }
   if (argc < 2) return usage(stderr);
   const std::string_view name = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);

@@ -36,12 +36,21 @@ std::string writeConfig(const std::filesystem::path& dir) {
                       << "  processes:\n    - {name: estimator, args: [estimator, " << root
                       << "/configs/estimators/ekf_imu.yaml, --quiet], restart_after: 0.3}\n"
                       << "  return_to_primary_after: 0.5\n"
-                      << "mission:\n  reference: {type: hover, position: [0.0, 0.0, 1.5], yaw: 0.0, duration: 6.0}\n"
-                      << "  hover_before: 0.3\n  hover_after: 4.0\n  timeout: 40.0\n";
+                      << "mission:\n  reference: {type: hover, position: [0.0, 0.0, 1.5], yaw: 0.0, duration: 4.0}\n"
+                      << "  hover_before: 0.3\n  hover_after: 2.5\n  timeout: 40.0\n";
   return path.string();
 }
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+TEST(IpcFlight, TheShippedRaceWithTheEstimatorInAnotherProcessLoads) {
+  ASSERT_FALSE(ipc::daemonRunning()) << "a RouDi runs already: this test starts its own";
+  ::setenv("AGI_BINARY", AGI_BINARY_PATH, 1);
+  auto flight = Flight::fromFile(test::sourceDir() + "/configs/race_ekf_ipc.yaml");
+  ASSERT_NE(flight->ipcSession(), nullptr);
+  EXPECT_EQ(flight->ipcSession()->params().processes.size(), 1u);
+  EXPECT_EQ(flight->executive().pilot().primary().estimator().name(), std::string("ipc"));
+}
 
 TEST(IpcFlight, KillNineOfTheEstimatorSwitchesToTheBackupWithinTheBoundAndTheRestartedProcessIsTakenBack) {
   ASSERT_FALSE(ipc::daemonRunning()) << "a RouDi runs already: this test starts its own";

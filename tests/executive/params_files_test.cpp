@@ -15,6 +15,9 @@ TEST(Configs, EveryShippedConfigurationLoads) {
   std::size_t n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() + "/configs")) {
     if (entry.path().extension() != ".yaml") continue;
+    // Configurations with an `ipc:` section start the iceoryx daemon and processes when they load: they are
+    // loaded (and flown) by ipc_flight_test, serialised with the other iceoryx tests.
+    if (ParamNode::fromFile(entry.path().string()).has("ipc")) continue;
     ++n;
     try {
       Flight::fromFile(entry.path().string());
