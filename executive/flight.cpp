@@ -55,7 +55,8 @@ std::string FlightSummary::toJson() const {
      << ", \"trace\": " << (trace_file.empty() ? "null" : jsonString(trace_file))
      << ", \"ipc_processes\": " << (ipc_processes.empty() ? "null" : jsonString(ipc_processes))
      << ", \"ipc_estimates\": " << ipc_estimates << ", \"ipc_stale_ticks\": " << ipc_stale_ticks
-     << ", \"returns_to_primary\": " << returns_to_primary << "}";
+     << ", \"returns_to_primary\": " << returns_to_primary
+     << ", \"detections\": " << (detections.empty() ? "null" : jsonString(detections)) << "}";
   return os.str();
 }
 
@@ -90,6 +91,7 @@ std::string FlightSummary::toText() const {
     text += "  ipc: " + ipc_processes + "; estimates taken " + std::to_string(ipc_estimates) + ", stale ticks " +
             std::to_string(ipc_stale_ticks) + ", returns to the primary " + std::to_string(returns_to_primary) + "\n";
   }
+  if (!detections.empty()) text += "  detections: " + detections + "\n";
   return text;
 }
 
@@ -164,6 +166,9 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
     f->ipc_tap_ = std::make_unique<IpcTap>(tap);
     f->executive_->setTickTap(f->ipc_tap_.get());
     f->ipc_estimator_ = dynamic_cast<IpcEstimator*>(&f->executive_->pilot().primary().estimator());
+    if (!f->ipc_->params().perception.empty()) {
+      f->detections_ = std::make_unique<DetectionMonitor>(CameraSetup::fromFile(f->ipc_->params().perception));
+    }
   }
   f->mission_ = std::make_unique<Mission>(mission_params, std::move(reference));
   // Room for the whole mission at the tick rate: the log never reallocates during the flight.
@@ -225,6 +230,7 @@ void Flight::runRealtime(const FlightOptions& options) {
   auto drain = [&] {
     ex.drainTelemetry([&](const TickTelemetry& r) {
       log_->add(logRow(r));
+      if (detections_) detections_->poll(r.truth, r.t);
       if (options.progress && r.t >= next_report) {
         progress(r);
         next_report += 2.0;
@@ -338,6 +344,11 @@ FlightSummary Flight::run(const FlightOptions& options) {
       summary.ipc_stale_ticks = ipc_estimator_->health().stale_ticks.load();
     }
     summary.returns_to_primary = returns_to_primary_;
+    if (detections_) {
+      summary.detections = detections_->summary();
+      std::string error;
+      if (!detections_->writeCsv(dir + "/detections.csv", &error)) std::fprintf(stderr, "agi fly: %s\n", error.c_str());
+    }
   }
   if (tracer) {
     tracer->setMetadata("overruns", std::to_string(ex.loop() ? ex.loop()->stats().overruns : 0));

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "executive/executive.hpp"
+#include "executive/detection_monitor.hpp"
 #include "executive/flight_log.hpp"
 #include "executive/ipc_estimator.hpp"
 #include "executive/ipc_session.hpp"
@@ -63,6 +64,7 @@ struct FlightSummary {
   std::uint64_t ipc_estimates{0};     ///< estimates taken from the other process
   std::uint64_t ipc_stale_ticks{0};   ///< ticks that found the newest one older than max_age
   unsigned returns_to_primary{0};     ///< switch_pipeline(primary) after a stale trip, once estimates were fresh
+  std::string detections;             ///< DetectionMonitor::summary() (empty without ipc.perception)
 
   std::string toJson() const;
   std::string toText() const;
@@ -106,6 +108,7 @@ class Flight {
   std::unique_ptr<IpcSession> ipc_;
   std::unique_ptr<IpcTap> ipc_tap_;
   IpcEstimator* ipc_estimator_{nullptr};  ///< the primary pipeline's, when it is `type: ipc`
+  std::unique_ptr<DetectionMonitor> detections_;  ///< ipc.perception: detections scored against the truth
   unsigned returns_to_primary_{0};
   std::string name_;
   std::string config_path_;    ///< the file fromFile() read, and the pipeline file that replaced its section

@@ -73,6 +73,7 @@ IpcSessionParams IpcSessionParams::fromParams(const ParamNode& node) {
       p.processes.push_back(std::move(s));
     }
   }
+  if (node.has("perception")) p.perception = node.getPath("perception");
   p.return_to_primary_after = node.get<double>("return_to_primary_after", p.return_to_primary_after);
   node.require(p.return_to_primary_after >= 0.0 && p.return_to_primary_after <= 60.0, "return_to_primary_after",
                "a time in [0, 60] s (0: stay on the backup)");

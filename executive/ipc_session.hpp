@@ -15,6 +15,9 @@
 //     - {name: estimator, args: [estimator, estimators/ekf_imu.yaml], restart_after: 0.5}
 //                             # args: an `agi` command line; an arg naming an existing file relative to this
 //                             #   folder is made absolute. restart_after [s]: restart a process that died (< 0: never)
+//   perception: perception/race_640.yaml   # optional: score the `detections` topic against the truth
+//                             #   (detection_monitor.hpp; the same file `agi camera` / `agi perception` read):
+//                             #   <out>/detections.csv and a line in the summary
 //   return_to_primary_after: 1.0  # [s] after a stale-estimate trip, switch back to the primary pipeline once its
 //                             #   IPC estimator has had fresh estimates this long (0: stay on the backup)
 // Never blocks for long: RouDi is checked, not waited for (spawned: up to 5 s for its socket); a process that
@@ -50,6 +53,7 @@ struct IpcSessionParams {
   bool publish_telemetry{true};
   std::vector<IpcProcessSpec> processes;
   double return_to_primary_after{0.0};
+  std::string perception;  ///< camera/perception configuration for the detection monitor ("" : none)
 
   static IpcSessionParams fromParams(const ParamNode& node);
 };
