@@ -4,7 +4,9 @@
 # estimator process dies (try `pkill -9 -f "agi estimator"` mid-flight), its estimates go stale within max_age
 # (30 ms), the guard trips after max_stale and the backup pipeline (the same EKF in-process, geometric
 # controller) holds hover; the estimator is restarted after 0.5 s and the primary flies again once its estimates
-# have been fresh for 1 s. Real time only. Compare: agi fly configs/race_ekf_bem.yaml --realtime.
+# have been fresh for 1 s. `agi camera` renders the gates from the telemetry's pose (640x480 depth, 30 Hz) and
+# `agi perception` detects them in the frames, zero-copy; the flight scores the detections against the truth.
+# Real time only. Compare: agi fly configs/race_ekf_bem.yaml --realtime.
 # Paths resolve against this folder.
 quadrotor: ../hardware/quads/kingfisher.yaml
 simulator: common/simulator_bem.yaml
@@ -26,6 +28,9 @@ ipc:
   roudi_config: iceoryx/roudi.toml
   processes:
     - {name: estimator, args: [estimator, estimators/ekf_imu.yaml, --quiet], restart_after: 0.5}
+    - {name: camera, args: [camera, perception/race_640.yaml], restart_after: 0.5}
+    - {name: perception, args: [perception, perception/race_640.yaml], restart_after: 0.5}
+  perception: perception/race_640.yaml          # detections against the truth: <out>/detections.csv
   return_to_primary_after: 1.0
 mission:
   track: tracks/race_uzh_7g.yaml

@@ -31,6 +31,14 @@ std::string selfExecutable() {
   return p.string();
 }
 
+// A RouDi this process spawned lives until the process ends: iceoryx's runtime (a process-wide singleton made
+// by Runtime::init, after this holder) says goodbye to it at exit, and statics are destroyed in reverse order of
+// construction, so the runtime goes first. (The kernel also stops it if this process dies: AGI_EXIT_WITH_PARENT.)
+std::unique_ptr<rt::ChildProcess>& spawnedRouDi() {
+  static std::unique_ptr<rt::ChildProcess> process;
+  return process;
+}
+
 }  // namespace
 
 IpcSessionParams IpcSessionParams::fromParams(const ParamNode& node) {
@@ -100,7 +108,8 @@ IpcSession::IpcSession(IpcSessionParams params) : params_(std::move(params)), ag
       break;
     case IpcSessionParams::RouDiMode::kSpawn:
       if (!st.running) {
-        roudi_process_ = std::make_unique<rt::ChildProcess>();
+        spawnedRouDi() = std::make_unique<rt::ChildProcess>();
+        rt::ChildProcess* roudi_process_ = spawnedRouDi().get();
         std::vector<std::string> argv{agi_, "roudi"};
         if (!params_.roudi_config.empty()) {
           argv.push_back("--config");
@@ -132,10 +141,7 @@ IpcSession::IpcSession(IpcSessionParams params) : params_(std::move(params)), ag
   if (!rs.ok()) throw ConfigError("ipc: " + rs.message);
 }
 
-IpcSession::~IpcSession() {
-  stopProcesses();
-  if (roudi_process_) roudi_process_->terminate(3.0);
-}
+IpcSession::~IpcSession() { stopProcesses(); }
 
 void IpcSession::start(Child& c) {
   c.process = std::make_unique<rt::ChildProcess>();

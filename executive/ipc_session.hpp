@@ -72,7 +72,8 @@ class IpcSession {
   /// Starts or checks RouDi and registers this process (runtime name "agi-fly"). Throws ConfigError (no RouDi in
   /// external mode, RouDi would not start) naming what to do.
   explicit IpcSession(IpcSessionParams params);
-  /// Stops the processes (SIGTERM, then SIGKILL), then a spawned RouDi. Ports of this process must be gone first.
+  /// Stops the processes (SIGTERM, then SIGKILL). A RouDi it spawned stays until this process exits (after
+  /// iceoryx's runtime has unregistered).
   ~IpcSession();
   IpcSession(const IpcSession&) = delete;
   IpcSession& operator=(const IpcSession&) = delete;
@@ -102,7 +103,6 @@ class IpcSession {
   IpcSessionParams params_;
   std::string agi_;  ///< this program
   std::string log_dir_;
-  std::unique_ptr<rt::ChildProcess> roudi_process_;
   std::unique_ptr<ipc::ScopedRouDi> roudi_in_process_;
   std::vector<Child> children_;
 };
