@@ -48,7 +48,8 @@ TEST(IpcFlight, TheShippedRaceWithTheEstimatorInAnotherProcessLoads) {
   ::setenv("AGI_BINARY", AGI_BINARY_PATH, 1);
   auto flight = Flight::fromFile(test::sourceDir() + "/configs/race_ekf_ipc.yaml");
   ASSERT_NE(flight->ipcSession(), nullptr);
-  EXPECT_EQ(flight->ipcSession()->params().processes.size(), 1u);
+  EXPECT_EQ(flight->ipcSession()->params().processes.size(), 3u);  // estimator, camera, perception
+  EXPECT_FALSE(flight->ipcSession()->params().perception.empty());
   EXPECT_EQ(flight->executive().pilot().primary().estimator().name(), std::string("ipc"));
 }
 
