@@ -3,7 +3,7 @@ add_library(agi_executive_lib STATIC
   pipeline.cpp guard.cpp pilot.cpp moves.cpp executive.cpp mission.cpp mission_reference.cpp track.cpp
   flight_log.cpp flight.cpp compare.cpp reference_report.cpp rt_thread.cpp rt_loop.cpp latency_stand.cpp
   vehicle_trace.cpp input_log.cpp replay.cpp trace_command.cpp ipc_tap.cpp ipc_estimator.cpp ipc_session.cpp
-  estimator_process.cpp camera_process.cpp perception_process.cpp detection_monitor.cpp)
+  estimator_process.cpp process_signals.cpp camera_process.cpp perception_process.cpp detection_monitor.cpp)
 target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_controllers agi_bridges agi_sim
                                                agi_references agi_rt_tools agi_ipc agi_perception agi_core
                                                agi_concurrentqueue Threads::Threads)

@@ -12,6 +12,7 @@
 
 #include "ipc/publisher.hpp"
 #include "ipc/runtime.hpp"
+#include "executive/process_signals.hpp"
 #include "ipc/subscriber.hpp"
 #include "ipc/topics.hpp"
 #include "modules/core/params.hpp"
@@ -19,18 +20,6 @@
 
 namespace agi {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void onStopSignal(int) { g_stop = 1; }
-
-void installStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = &onStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: clock_nanosleep returns EINTR at once
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 ipc::ImageEncoding parseEncoding(const ParamNode& root) {
   const std::string e = root.get<std::string>("encoding", std::string("depth32f"));
@@ -171,26 +160,32 @@ CameraPose cameraPoseOf(const ipc::CameraFrame& frame) {
   return pose;
 }
 
-int runCameraCommand(const std::vector<std::string>& args) {
-  std::string config;
-  double duration_s = 0.0;
-  bool json = false;
+bool parseProcessArgs(const std::vector<std::string>& args, const char* command, ProcessArgs* out) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--duration" && i + 1 < args.size()) {
-      duration_s = std::stod(args[++i]);
+      out->duration_s = std::stod(args[++i]);
     } else if (args[i] == "--json") {
-      json = true;
-    } else if (!args[i].empty() && args[i][0] != '-' && config.empty()) {
-      config = args[i];
+      out->json = true;
+    } else if (!args[i].empty() && args[i][0] != '-' && out->config.empty()) {
+      out->config = args[i];
     } else {
-      std::fprintf(stderr, "usage: agi camera CONFIG [--duration S] [--json]\n");
-      return 2;
+      out->config.clear();
+      break;
     }
   }
-  if (config.empty()) {
-    std::fprintf(stderr, "usage: agi camera CONFIG [--duration S] [--json]\n");
-    return 2;
+  if (out->config.empty()) {
+    std::fprintf(stderr, "usage: agi %s CONFIG [--duration S] [--json]\n", command);
+    return false;
   }
+  return true;
+}
+
+int runCameraCommand(const std::vector<std::string>& args) {
+  ProcessArgs a;
+  if (!parseProcessArgs(args, "camera", &a)) return 2;
+  const std::string& config = a.config;
+  const double duration_s = a.duration_s;
+  const bool json = a.json;
   const CameraSetup setup = CameraSetup::fromFile(config);
   GateRenderer renderer{CameraModel(setup.camera), setup.renderer};
 
@@ -216,12 +211,12 @@ int runCameraCommand(const std::vector<std::string>& args) {
   const std::int64_t start_ns = ipc::monotonicNowNs();
   std::int64_t deadline = start_ns;
   std::int64_t first_frame_ns = 0, last_frame_ns = 0;
-  while (g_stop == 0) {
+  while (stopSignal() == 0) {
     deadline += period_ns;
     const timespec ts = toTimespec(deadline);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && g_stop == 0) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && stopSignal() == 0) {
     }
-    if (g_stop != 0) break;
+    if (stopSignal() != 0) break;
     const std::int64_t now = ipc::monotonicNowNs();
     if (duration_s > 0.0 && now - start_ns >= static_cast<std::int64_t>(duration_s * 1e9)) break;
     if (now - deadline > period_ns) {  // late by more than a period: skip the missed frames, keep the phase

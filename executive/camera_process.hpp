@@ -88,4 +88,13 @@ CameraPose cameraPoseOf(const ipc::CameraFrame& frame);
 /// agi camera CONFIG [--duration S] [--json]
 int runCameraCommand(const std::vector<std::string>& args);
 
+/// The command line of `agi camera` and `agi perception`: CONFIG [--duration S] [--json]. False (usage printed
+/// on stderr, naming `command`) when it is not that.
+struct ProcessArgs {
+  std::string config;
+  double duration_s{0.0};  ///< 0: until SIGINT/SIGTERM
+  bool json{false};
+};
+bool parseProcessArgs(const std::vector<std::string>& args, const char* command, ProcessArgs* out);
+
 }  // namespace agi

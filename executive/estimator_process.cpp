@@ -1,5 +1,7 @@
 #include "executive/estimator_process.hpp"
 
+#include "executive/process_signals.hpp"
+
 #include <signal.h>
 
 #include <algorithm>
@@ -28,8 +30,6 @@
 namespace agi {
 namespace {
 
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void onStopSignal(int sig) { g_stop_signal = sig; }
 
 constexpr double kMaxWaitS = 0.1;  // the longest sleep: how soon a stop signal is seen
 
@@ -107,7 +107,7 @@ class EstimatorProcess {
       std::fprintf(stderr, "agi estimator: %s on instance %s as '%s', publishing %s; waiting for imu\n",
                    estimator_->name(), instance_.c_str(), ipc::Runtime::name().c_str(), publishMode().c_str());
     }
-    while (g_stop_signal == 0) {
+    while (stopSignal() == 0) {
       double wait_s = kMaxWaitS;
       if (!params_.publishOnImu()) wait_s = std::clamp(secondsUntil(next_publish), 0.0, kMaxWaitS);
       waiter_.wait(wait_s);
@@ -124,7 +124,7 @@ class EstimatorProcess {
         std::fprintf(stderr, "%s\n", progressLine().c_str());
       }
     }
-    return g_stop_signal;
+    return stopSignal();
   }
 
   std::string summary(int signal) const {
@@ -380,11 +380,7 @@ int runEstimatorCommand(const std::vector<std::string>& args) {
   makeEstimator(estimator_node, model);  // validates every key of the section
   root.finish();
 
-  struct sigaction sa {};
-  sa.sa_handler = onStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  installStopHandlers();
 
   const ipc::RuntimeStatus st = ipc::Runtime::init(name);
   if (!st.ok()) {

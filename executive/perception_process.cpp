@@ -9,6 +9,7 @@
 #include "executive/camera_process.hpp"
 #include "ipc/publisher.hpp"
 #include "ipc/runtime.hpp"
+#include "executive/process_signals.hpp"
 #include "ipc/subscriber.hpp"
 #include "ipc/topics.hpp"
 #include "ipc/waiter.hpp"
@@ -16,18 +17,6 @@
 
 namespace agi {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void onStopSignal(int) { g_stop = 1; }
-
-void installStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = &onStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 double ms(std::int64_t ns) { return 1e-6 * static_cast<double>(ns); }
 
@@ -79,25 +68,11 @@ void toDetectionList(const GateDetections& detections, const ipc::CameraFrame& f
 }
 
 int runPerceptionCommand(const std::vector<std::string>& args) {
-  std::string config;
-  double duration_s = 0.0;
-  bool json = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--duration" && i + 1 < args.size()) {
-      duration_s = std::stod(args[++i]);
-    } else if (args[i] == "--json") {
-      json = true;
-    } else if (!args[i].empty() && args[i][0] != '-' && config.empty()) {
-      config = args[i];
-    } else {
-      std::fprintf(stderr, "usage: agi perception CONFIG [--duration S] [--json]\n");
-      return 2;
-    }
-  }
-  if (config.empty()) {
-    std::fprintf(stderr, "usage: agi perception CONFIG [--duration S] [--json]\n");
-    return 2;
-  }
+  ProcessArgs a;
+  if (!parseProcessArgs(args, "perception", &a)) return 2;
+  const std::string& config = a.config;
+  const double duration_s = a.duration_s;
+  const bool json = a.json;
   const CameraSetup setup = CameraSetup::fromFile(config);
   GateDetector detector(CameraModel(setup.camera), setup.detector);
 
@@ -120,7 +95,7 @@ int runPerceptionCommand(const std::vector<std::string>& args) {
   GateDetections detections;
   std::uint64_t processed = 0, refused = 0, found = 0, associated = 0, saturated = 0;
   const std::int64_t start_ns = ipc::monotonicNowNs();
-  while (g_stop == 0) {
+  while (stopSignal() == 0) {
     if (duration_s > 0.0 && ipc::monotonicNowNs() - start_ns >= static_cast<std::int64_t>(duration_s * 1e9)) break;
     if (!waiter.wait(0.1)) continue;
     auto frame = frames.takeNewestView();
