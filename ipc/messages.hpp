@@ -143,7 +143,7 @@ enum class ImageEncoding : std::uint32_t {
   kNone = 0,
   kGrey8 = 1,     ///< 8-bit intensity
   kDepth16 = 2,   ///< uint16 depth along the optical axis [mm], 0: no return
-  kDepth32f = 3,  ///< float depth along the optical axis [m], NaN: no return
+  kDepth32f = 3,  ///< float depth along the optical axis [m], +inf (or NaN): no return
 };
 
 constexpr std::uint32_t bytesPerPixel(ImageEncoding e) {
