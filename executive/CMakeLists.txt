@@ -13,6 +13,12 @@ target_link_libraries(agi_executive_lib PUBLIC agi_estimators agi_samplers agi_c
 add_executable(agi main.cpp rt_bench.cpp roudi_command.cpp ipc_bench_command.cpp)
 target_link_libraries(agi PRIVATE agi_executive_lib agi_ipc agi_rt_tools agi_allocation_counter)
 target_compile_definitions(agi PRIVATE AGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# GCC 12 with sanitizer instrumentation reports std::variant's inactive members as maybe-uninitialized when
+# estimator_process.cpp sorts its vector of timed inputs (a false positive: only the active member is read); the
+# warning stays on in the normal build.
+if(AGI_SANITIZE)
+  set_source_files_properties(estimator_process.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 # moodycamel's queues use std::atomic_thread_fence, which GCC warns ThreadSanitizer cannot model (-Wtsan): the
 # warning is about the library, not our code, and is silenced in the TSan build only.
 if(AGI_SANITIZE STREQUAL "thread")
