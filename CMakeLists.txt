@@ -55,13 +55,14 @@ foreach(part IN LISTS AGI_MODULES)
     add_subdirectory(modules/${part})
   endif()
 endforeach()
+# The Betaflight SITL, an external program built on demand; before the executive, whose `agi betaflight` vehicle
+# process is told where the program lands (AGI_BETAFLIGHT_SITL_ELF).
+add_subdirectory(tools/betaflight)
 foreach(part firmware hardware ipc rt_tools bench/system executive)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
 endforeach()
-
-add_subdirectory(tools/betaflight)  # the Betaflight SITL, an external program built on demand
 
 if(AGI_BUILD_TESTS)
   enable_testing()

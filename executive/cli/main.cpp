@@ -14,6 +14,7 @@
 #include "executive/processes/camera_process.hpp"
 #include "executive/flight/compare.hpp"
 #include "executive/processes/estimator_process.hpp"
+#include "executive/processes/betaflight_process.hpp"
 #include "executive/processes/firmware_process.hpp"
 #include "hardware/hardware_command.hpp"
 #include "bench/system/ipc_bench_command.hpp"
@@ -77,6 +78,9 @@ const Subcommand kSubcommands[] = {
     {"perception", "gate detections in the camera frames (zero-copy), on the detections topic", &runPerception},
     {"firmware", "the simulated vehicle with our firmware behind a serial line (pty or port), mocap over UDP",
      &agi::runFirmwareCommand},
+    {"betaflight", "the simulated vehicle with the genuine Betaflight SITL behind a serial line (SBUS or offboard "
+                   "radio packets in), mocap over UDP",
+     &agi::runBetaflightCommand},
     {"hardware", "a platform's thrust, current and flight-time budget and its mass and inertia; serial-port check",
      &agi::runHardwareCommand},
     {"identify", "thrust map, torque coefficient and motor time constant from a thrust-stand CSV", &agi::runIdentifyCommand},

@@ -32,9 +32,11 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
   }
   BridgeTargets targets;
   targets.simulator = simulator.get();
+  targets.quadrotor = &f->model_;  // the flight's vehicle model: every bridge's thrust map and mass
   if (f->vehicle_) {
     targets.serial = &f->vehicle_->link();
     targets.serial_status = &f->vehicle_->status();
+    targets.byte_sink = &f->vehicle_->link();  // sbus frames and offboard packets go over the same line
   }
   const ExecutiveParams exec_params = ExecutiveParams::fromParams(root.childOrFile("executive"));
   const PilotParams pilot_params = PilotParams::fromParams(root.childOrFile("pilot"));

@@ -171,8 +171,16 @@ void Flight::summariseVehicle(FlightSummary* s) const {
   j["link_lost_detected_t"] = number(loss.detected_t);
   j["last_feedback_t"] = number(loss.last_feedback_t);
   j["cut_by_host_at"] = number(vehicle_->cutByHost() ? vehicle_->cutAt() : NAN);
+  // The vehicle's flight controller as its process names it ("  flight controller: ..." in its exit report).
+  std::string controller;
+  const std::string& report = vehicle_->report();
+  if (const std::size_t at = report.find("flight controller: "); at != std::string::npos) {
+    const std::size_t from = at + std::string("flight controller: ").size();
+    controller = report.substr(from, report.find('\n', from) - from);
+  }
+  j["flight_controller"] = controller.empty() ? json::Json(nullptr) : json::Json(controller);
   j["vehicle_exit"] = vehicle_->exitDescription();
-  j["vehicle_report"] = vehicle_->report();
+  j["vehicle_report"] = report;
   s->link_json = json::line(j);
   std::string t = "  serial link: host -> vehicle " + u(c.tx_bytes) + " B in " + u(c.tx_frames) + " frames (" +
                   u(c.tx_dropped) + " dropped, " + u(c.tx_write_errors) + " write errors); vehicle -> host " +
@@ -188,6 +196,7 @@ void Flight::summariseVehicle(FlightSummary* s) const {
                   loss.detected_t, loss.last_feedback_t, vehicle_->cutByHost() ? " (cut by the host)" : "");
     t += buf;
   }
+  if (!controller.empty()) t += "  flight controller: " + controller + "\n";
   t += "  vehicle process: " + vehicle_->exitDescription() + "\n";
   if (!vehicle_->report().empty()) t += "  vehicle report: " + vehicle_->report() + "\n";
   s->link_text = t;

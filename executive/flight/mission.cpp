@@ -12,6 +12,10 @@ MissionParams MissionParams::fromParams(const ParamNode& node) {
   node.require(p.hover_after >= 0.0, "hover_after", "a time >= 0 [s]");
   p.settle_time = node.get<double>("settle_time", p.settle_time);
   node.require(p.settle_time >= 0.0, "settle_time", "a time >= 0 [s]");
+  p.arm_after = node.get<double>("arm_after", p.arm_after);
+  node.require(p.arm_after >= 0.0 && p.arm_after <= 30.0, "arm_after", "a time in [0, 30] s");
+  p.armed_idle = node.get<double>("armed_idle", p.armed_idle);
+  node.require(p.armed_idle >= 0.0 && p.armed_idle <= 30.0, "armed_idle", "a time in [0, 30] s");
   p.land = node.get<bool>("land", p.land);
   p.timeout = node.get<double>("timeout", p.timeout);
   node.require(p.timeout > 0.0, "timeout", "a positive time [s]");
@@ -67,11 +71,12 @@ void Mission::update(Executive& executive) {
       // Arm once the pilot has a state estimate (one tick on the true state; an EKF needs its first sensor
       // samples). The mission timeout bounds the wait.
       if (s == PilotState::kOff && status.ticks > 0 && status.snapshot.has_estimate) {
-        submit(executive, Task::arm(), Step::kTakeoff);
+        if (std::isnan(estimate_since_)) estimate_since_ = t;
+        if (t - estimate_since_ >= params_.arm_after) submit(executive, Task::arm(), Step::kTakeoff);
       }
       break;
     case Step::kTakeoff:
-      if (s == PilotState::kArmed && in_state >= 0.2) {
+      if (s == PilotState::kArmed && in_state >= params_.armed_idle) {
         takeoff_time_ = t;
         submit(executive, Task::takeoff(), Step::kGoTo);
       }

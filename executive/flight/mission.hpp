@@ -6,6 +6,7 @@
 // mission exceeds its timeout. When the backup pipeline takes over (the guard tripped: BACKUP), the remaining
 // steps are dropped: after `hover_after` s in BACKUP it lands on the backup, and once landed the mission is done
 // and failed with the guard's reason ("guard: ...; the backup pipeline held hover, then landed").
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -17,6 +18,11 @@ struct MissionParams {
   double hover_before{1.0};  ///< [s] hold at the reference start before flying it
   double hover_after{1.0};   ///< [s] hold at its end before landing
   double settle_time{0.5};   ///< [s] wait in HOVER after take-off and go_to
+  /// [s] disarmed (OFF, with an estimate) before arming: a flight controller that must see its arm switch low
+  /// and a live receiver first (Betaflight leaves RXLOSS only after a steady stream) needs about a second.
+  double arm_after{0.0};
+  /// [s] armed at idle before take-off (Betaflight arms a few loop cycles after the switch; 0.2 s is plenty).
+  double armed_idle{0.2};
   bool land{true};
   double timeout{300.0};     ///< [s] of simulated time
 
@@ -50,6 +56,7 @@ class Mission {
   std::shared_ptr<const Reference> reference_;
   Step step_{Step::kArm};
   double since_{0.0};  ///< when the pilot entered the state the current step waits in
+  double estimate_since_{NAN};  ///< the first tick with an estimate while waiting to arm
   PilotState last_state_{PilotState::kOff};
   double reference_start_{NAN};
   double takeoff_time_{NAN};

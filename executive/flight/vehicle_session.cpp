@@ -67,8 +67,14 @@ VehicleParams VehicleParams::fromParams(const ParamNode& node) {
   node.require(p.link_timeout >= 0.005 && p.link_timeout <= 5.0, "link_timeout", "a time in [0.005, 5] s");
   p.mocap_port = node.get<int>("mocap_port", p.mocap_port);
   node.require(p.mocap_port >= 0 && p.mocap_port <= 65535, "mocap_port", "a UDP port in [0, 65535] (0: any free one)");
-  const std::string stamp = node.get<std::string>("mocap_stamp", "vehicle_clock");
+  const std::string feedback = node.get<std::string>("feedback", "serial");
+  node.require(feedback == "serial" || feedback == "none", "feedback",
+               "serial (the flight controller streams FEEDBACK) or none (SBUS, an offboard radio)");
+  p.feedback = feedback == "serial";
+  const std::string stamp = node.get<std::string>("mocap_stamp", p.feedback ? "vehicle_clock" : "sent");
   node.require(stamp == "vehicle_clock" || stamp == "sent", "mocap_stamp", "vehicle_clock or sent");
+  node.require(p.feedback || stamp == "sent", "mocap_stamp",
+               "sent with feedback: none (vehicle_clock needs the serial time sync)");
   p.mocap_stamp_sent = stamp == "sent";
   p.start_timeout = node.get<double>("start_timeout", p.start_timeout);
   node.require(p.start_timeout > 0.0 && p.start_timeout <= 120.0, "start_timeout", "a time in (0, 120] s");
@@ -92,6 +98,7 @@ VehicleSession::VehicleSession(VehicleParams params) : params_(std::move(params)
   VehicleSourceParams sp;
   sp.link_timeout = params_.link_timeout;
   sp.mocap_stamp_sent = params_.mocap_stamp_sent;
+  sp.feedback = params_.feedback;
   source_ = std::make_unique<VehicleSource>(sp, *link_, mocap_.get(), status_);
 }
 
@@ -155,12 +162,15 @@ void VehicleSession::start(const std::string& log_dir, const QuadState& start_st
     if (!link_->open(&error)) throw std::runtime_error("vehicle: " + error);
   }
   // The first feedback: the vehicle is there and talking (the host sends nothing before the flight begins, so
-  // the vehicle's own feedback stream is what is waited for).
-  while (link_->counters().rx_frames == 0) {
+  // the vehicle's own feedback stream is what is waited for); without feedback, its first mocap datagram.
+  while (params_.feedback ? link_->counters().rx_frames == 0 : mocap_->counters().packets == 0) {
     alive();
     if (std::chrono::steady_clock::now() > deadline) {
-      throw std::runtime_error("vehicle: no feedback on " + pty_path_ + " within " +
-                               std::to_string(params_.start_timeout) + " s");
+      throw std::runtime_error(params_.feedback ? "vehicle: no feedback on " + pty_path_ + " within " +
+                                                      std::to_string(params_.start_timeout) + " s"
+                                                : "vehicle: no motion-capture datagram on UDP port " +
+                                                      std::to_string(mocap_->port()) + " within " +
+                                                      std::to_string(params_.start_timeout) + " s");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -15,7 +15,12 @@
 //   baud: 1000000          # termios rate of the host's side (a pty ignores it; the vehicle emulates the link)
 //   link_timeout: 0.1      # [s] no feedback this long: link lost (latched; the estimate goes stale)
 //   mocap_port: 45454      # UDP port on 127.0.0.1 the host listens on (0: any free port, passed as {mocap_port})
+//   feedback: serial       # serial: the flight controller streams FEEDBACK (our firmware); none: nothing comes back
+//                          #   over the line (SBUS, an offboard radio): the vehicle is there when its first mocap
+//                          #   datagram arrives, and the link is lost when they stop for link_timeout
 //   mocap_stamp: vehicle_clock   # vehicle_clock: t_vehicle through the serial time sync; sent: the datagram's sent_ns
+//                          #   less its age at sending (truth_t - t_vehicle: the mocap latency); the default with
+//                          #   feedback: none (there is no time sync then)
 //   start_timeout: 10      # [s] for the pty to appear and the first feedback to arrive
 //   cut_link_at: -1        # [s] executive time at which the host stops reading and writing (< 0: never)
 //   stop_grace: 3          # [s] after SIGTERM before SIGKILL
@@ -40,6 +45,7 @@ struct VehicleParams {
   double link_timeout{0.1};
   int mocap_port{45454};
   bool mocap_stamp_sent{false};
+  bool feedback{true};  ///< feedback: serial
   double start_timeout{10.0};
   double cut_link_at{-1.0};
   double stop_grace{3.0};

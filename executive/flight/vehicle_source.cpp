@@ -92,9 +92,15 @@ void VehicleSource::poll(double t, MeasurementSink& sink) noexcept {
   });
   if (mocap_) {
     mocap_->drain([&](const links::MocapDatagram& d) {
+      if (!params_.feedback) {  // the datagrams are the vehicle's sign of life
+        have_feedback_ = true;
+        last_rx_ns_ = std::max(last_rx_ns_, d.rx_ns);
+      }
       double tm = NAN;
       if (params_.mocap_stamp_sent) {
-        tm = static_cast<double>(d.packet.sent_ns - epoch) * 1e-9;
+        // Sent now, measured its age earlier (the vehicle's clock between the two: the mocap latency).
+        const double age = std::max(0.0, d.packet.truth_t - d.packet.t_vehicle);
+        tm = static_cast<double>(d.packet.sent_ns - epoch) * 1e-9 - age;
       } else if (have_offset_) {
         const auto fc_ns = static_cast<std::int64_t>(std::llround(d.packet.t_vehicle * 1e9));
         tm = static_cast<double>(fc_ns + fc_to_host_ns_ - epoch) * 1e-9;

@@ -10,6 +10,8 @@
 // dropped (counted). `mocap_stamp: sent` stamps them with their sent_ns instead (no latency correction).
 // Truth: the datagrams' truth, kept in a short history and interpolated to the tick's time (linear in p, v, w;
 // slerp in q; extrapolated along v by up to 0.1 s past the newest).
+// Without feedback (feedback: none) the mocap datagrams are what shows the vehicle alive: their arrival times
+// stand in for the feedback's below.
 // Link loss: no feedback for link_timeout [s] after the first one -> the link is lost (latched): the status the
 // serial bridges read says so, and the detection time (executive time and host ns) is kept for the summary.
 #include <array>
@@ -26,6 +28,8 @@ namespace agi {
 struct VehicleSourceParams {
   double link_timeout{0.1};   ///< [s] no feedback this long: link lost
   bool mocap_stamp_sent{false};
+  /// false: no FEEDBACK comes over the line (SBUS, offboard): the link is lost when mocap datagrams stop.
+  bool feedback{true};
 };
 
 struct VehicleLinkLoss {

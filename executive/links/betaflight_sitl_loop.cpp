@@ -121,10 +121,18 @@ Status BetaflightSitlLoop::run(double duration_s,
     for (long long i = 0; i < steps; ++i) {
       if (sim_.step() == Status::kFailed) result = Status::kFailed;
       sensors_.step(sim_);
-      sensors_.drain(SensorSink{[&](const ImuSample& m) { imu_ = m; }, [](const Pose&) {},
+      bool have_pose = false;
+      sensors_.drain(SensorSink{[&](const ImuSample& m) { imu_ = m; },
+                                [&](const Pose& m) {
+                                  pose_ = m;
+                                  have_pose = true;
+                                },
                                 [](const RotorSpeedSample&) {}, [](const BatterySample&) {}});
       ++stats_.steps;
-      if (on_step) on_step(BetaflightSitlLoopSample{sim_.time(), sim_.state(), motors_, received > 0 && i == 0});
+      if (on_step) {
+        on_step(BetaflightSitlLoopSample{sim_.time(), sim_.state(), motors_, received > 0 && i == 0,
+                                         have_pose ? &pose_ : nullptr});
+      }
       if (result == Status::kFailed) break;
     }
     done += steps;

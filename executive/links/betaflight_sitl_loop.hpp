@@ -46,7 +46,8 @@ struct BetaflightSitlLoopParams {
   /// > 0: run() puts its thread under SCHED_FIFO at this priority when allowed (and restores it afterwards).
   int fifo_priority{0};
 
-  /// The IMU at 1 kHz without latency, seed 1; mocap, rotor-speed and battery models off (Betaflight reads none).
+  /// The IMU at 1 kHz without latency, seed 1; mocap, rotor-speed and battery models off (Betaflight reads none;
+  /// a vehicle process turns mocap on for its host: each pose reaches on_step).
   static SensorSuiteParams defaultSensors();
 };
 
@@ -69,6 +70,7 @@ struct BetaflightSitlLoopSample {
   const QuadState& state;                 ///< ground truth
   const betaflight::MotorPacket& motors;  ///< the motor outputs acting in this step
   bool motors_received;                   ///< a new motor packet arrived before this step
+  const Pose* pose;                       ///< a motion-capture pose measured in this step (sensors.mocap), or null
 };
 
 class BetaflightSitlLoop {
@@ -111,6 +113,7 @@ class BetaflightSitlLoop {
   BetaflightSitlLoopParams params_;
   SensorSuite sensors_;
   ImuSample imu_;
+  Pose pose_;
   Command command_;
   bool armed_{false};
   bool rc_streaming_{true};

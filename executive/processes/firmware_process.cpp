@@ -207,6 +207,7 @@ class Vehicle {
     const auto& d = node_.decoder_counters();
     std::fprintf(out,
                  "agi firmware: %.3f s simulated, %lld periods (%lld late, %lld re-anchored), mode %s, z %.3f m\n"
+                 "  flight controller: agi firmware (firmware/node, this build)\n"
                  "  rx: %llu bytes, %u frames, %u messages, %u commands, %u rejected frames (%u bytes dropped), "
                  "%u refusals, %u timeouts\n"
                  "  tx: %llu bytes, %u frames (%u feedback), %u dropped (TX buffer full), link load %.1f %% of %d baud\n"

@@ -2,6 +2,7 @@
 
 #include "modules/bridges/serial_bridge.hpp"
 #include "modules/bridges/offboard_bridge.hpp"
+#include "modules/bridges/offboard_serial_bridge.hpp"
 #include "modules/bridges/sbus_bridge.hpp"
 #include "modules/bridges/sim_bridge.hpp"
 #include "modules/core/registry.hpp"
@@ -39,12 +40,22 @@ std::unique_ptr<Bridge> makeSbus(const ParamNode& node, const BridgeTargets& tar
     node.require(std::isfinite(p.rate_max_dps(a)) && p.rate_max_dps(a) > 0.0, "rate_max_dps",
                  "three finite maximum body rates > 0 [deg/s]");
   }
-  return std::make_unique<SbusBridge>(*targets.byte_sink, modelOf(node, targets), p);
+  const double period = node.get<double>("frame_period", 0.007);
+  node.require(std::isfinite(period) && period >= 0.003 && period <= 0.1, "frame_period",
+               "a period in [0.003, 0.1] s (a 25-byte frame takes 3 ms at 100000 baud 8E2)");
+  return std::make_unique<SbusBridge>(*targets.byte_sink, modelOf(node, targets), p, period);
 }
 
 std::unique_ptr<Bridge> makeOffboard(const ParamNode& node, const BridgeTargets& targets) {
+  if (targets.byte_sink != nullptr) {
+    // A real line (the flight's vehicle: section): the radio link and the vehicle side are beyond it.
+    node.require(!node.has("link") && !node.has("link_loss_timeout_s"), node.has("link") ? "link" : "link_loss_timeout_s",
+                 "no radio-link keys here: over a serial line the link is modelled by the vehicle process "
+                 "(agi betaflight's input: {type: offboard, link: ...})");
+    return std::make_unique<OffboardSerialBridge>(*targets.byte_sink, modelOf(node, targets).mass);
+  }
   if (targets.simulator == nullptr) {
-    node.fail("type", "a simulated vehicle: the offboard bridge models the radio link in simulation only");
+    node.fail("type", "a simulated vehicle or a serial line (a vehicle: section) for the offboard bridge");
   }
   const RadioLinkParams link = node.has("link") ? RadioLinkParams::fromParams(node.child("link")) : RadioLinkParams{};
   OffboardVehicleParams vehicle;

@@ -20,6 +20,11 @@ std::uint16_t rawChannel(double raw) {
 
 }  // namespace
 
+bool isArmedIdle(const Command& command) {
+  return command.mode == CommandMode::kRotorThrusts && command.thrusts.allFinite() && command.thrusts(0) > 0.0 &&
+         (command.thrusts.array() == command.thrusts(0)).all();
+}
+
 const char* toString(DecodeStatus s) {
   switch (s) {
     case DecodeStatus::kOk: return "ok";
@@ -121,8 +126,10 @@ Status ChannelMap::channels(const Command& command, bool armed, Frame* frame) co
       f.channels[kYawChannel] = rawChannel(rateRaw(2, command.body_rates.z()));
       break;
     case CommandMode::kRotorThrusts:
-      // Betaflight takes no per-rotor commands over RC: only Command::off (throttle low).
-      if (!(command.thrusts.array() <= 0.0).all()) return Status::kInvalidInput;
+      // Betaflight takes no per-rotor commands over RC: only Command::off and the pilot's armed idle (four equal
+      // thrusts, no torque), both throttle low; Betaflight idles its motors itself.
+      if (!command.thrusts.allFinite()) return Status::kInvalidInput;
+      if (!(command.thrusts.array() <= 0.0).all() && !isArmedIdle(command)) return Status::kInvalidInput;
       break;
     case CommandMode::kNone: break;
   }

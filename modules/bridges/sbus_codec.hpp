@@ -88,6 +88,9 @@ constexpr int betaflightUs(std::uint16_t raw) { return 5 * static_cast<int>(raw)
 /// The raw value Betaflight reads as us (us within 1000..2000 maps onto 192..1792; nearest raw value).
 std::uint16_t rawFromUs(double us);
 
+/// The pilot's "armed on the ground" command (four equal rotor thrusts > 0): over RC, armed with throttle low.
+bool isArmedIdle(const Command& command);
+
 struct ChannelMapParams {
   Vector3 rate_max_dps{1020.0, 1020.0, 520.0};  ///< full-stick body rates [deg/s] x, y, z (header comment)
 };
@@ -99,7 +102,8 @@ class ChannelMap {
   ChannelMap(const QuadrotorModel& model, const ChannelMapParams& params = {});
 
   /// A kCollectiveThrustBodyRates command, or Command::off / kNone (throttle low, sticks centred), with the arm
-  /// channel; kInvalidInput (frame untouched) for a non-finite command or per-rotor thrusts other than off.
+  /// channel; kInvalidInput (frame untouched) for a non-finite command or per-rotor thrusts other than off and the
+  /// armed idle (isArmedIdle: throttle low).
   Status channels(const Command& command, bool armed, Frame* frame) const;
   /// ch0 for a collective thrust [N] (unrounded, clamped to 192..1792).
   double throttleRaw(double collective_thrust) const;

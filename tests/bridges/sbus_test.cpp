@@ -10,6 +10,7 @@
 
 #include "modules/bridges/betaflight_sitl_packets.hpp"
 #include "modules/bridges/bridge_registry.hpp"
+#include "modules/bridges/fixed_frame_stream.hpp"
 #include "modules/bridges/sbus_bridge.hpp"
 #include "modules/bridges/sbus_codec.hpp"
 #include "modules/core/params.hpp"
@@ -166,7 +167,21 @@ TEST(SbusChannelMap, RatesScaleLinearlyToTheMaximaAndYawIsMirrored) {
   EXPECT_EQ(f.channels[sbus::kRollChannel], 992);
   EXPECT_EQ(f.channels[sbus::kArmChannel], 192);
   EXPECT_EQ(f.channels[sbus::kAux2Channel], 1792);
-  EXPECT_EQ(map.channels(Command::rotorThrusts(0.0, Vector4::Constant(1.0)), true, &f), Status::kInvalidInput);
+  // Rotor thrusts: only the pilot's armed idle (four equal) passes, as throttle low; any other split is refused.
+  EXPECT_EQ(map.channels(Command::rotorThrusts(0.0, Vector4(1.0, 1.0, 1.0, 1.2)), true, &f), Status::kInvalidInput);
+  ASSERT_EQ(map.channels(Command::rotorThrusts(0.0, Vector4::Constant(0.05)), true, &f), Status::kOk);
+  EXPECT_EQ(f.channels[sbus::kThrottleChannel], 192);
+  EXPECT_EQ(f.channels[sbus::kArmChannel], 1792);
+}
+
+TEST(SbusBridge, ThePilotsArmedIdleIsSentArmedWithTheThrottleLow) {
+  RecordingSink sink;
+  SbusBridge bridge(sink, kingfisher());
+  ASSERT_EQ(bridge.send(Command::rotorThrusts(0.0, Vector4::Constant(0.05))), Status::kOk);
+  const sbus::Frame f = decoded(sink.last);
+  EXPECT_EQ(f.channels[sbus::kArmChannel], 1792);
+  EXPECT_EQ(f.channels[sbus::kThrottleChannel], 192);
+  EXPECT_EQ(bridge.send(Command::rotorThrusts(0.0, Vector4(0.05, 0.05, 0.05, 0.5))), Status::kInvalidInput);
 }
 
 TEST(SbusChannelMap, ThrottleFollowsTheThrustMap) {
@@ -253,6 +268,41 @@ TEST(SbusBridge, RegistryBuildsItWithAByteSinkAndRejectsBadMaxima) {
     EXPECT_NE(std::string(e.what()).find("rate_max_dps"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("b.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST(SbusStream, FramesAreFoundAgainAfterGarbageAndEveryDroppedByteIsCounted) {
+  sbus::Frame a;
+  a.channels.fill(992);
+  a.channels[0] = 192;
+  std::array<std::uint8_t, sbus::kFrameSize> bytes{};
+  ASSERT_EQ(sbus::encode(a, bytes), Status::kOk);
+  std::vector<std::uint8_t> line{0x55, 0x0F, 0x12};  // a receiver joining mid-frame: three stray bytes
+  auto frames_of = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      for (std::uint8_t b : bytes) line.push_back(b);
+    }
+  };
+  frames_of(5);
+  for (std::uint8_t b : {0x0F, 0x00, 0x00, 0x07}) line.push_back(b);  // a line glitch between frames
+  frames_of(3);
+  FixedFrameStream<sbus::kFrameSize> stream;
+  int frames = 0;
+  auto valid = [](std::span<const std::uint8_t, sbus::kFrameSize> f) {
+    return sbus::decode(f, nullptr) == sbus::DecodeStatus::kOk;
+  };
+  // Byte by byte, as a UART hands them over.
+  for (std::uint8_t b : line) {
+    stream.push(std::span<const std::uint8_t>(&b, 1), valid, [&](std::span<const std::uint8_t, sbus::kFrameSize> f) {
+      sbus::Frame got;
+      ASSERT_EQ(sbus::decode(f, &got), sbus::DecodeStatus::kOk);
+      EXPECT_EQ(got.channels, a.channels);
+      ++frames;
+    });
+  }
+  EXPECT_EQ(frames, 8);
+  EXPECT_EQ(stream.counters().garbage_bytes, 7U);
+  EXPECT_EQ(stream.counters().bytes, line.size());
+  EXPECT_EQ(stream.buffered(), 0U);
 }
 
 }  // namespace
