@@ -165,6 +165,7 @@ void Flight::summariseVehicle(FlightSummary* s) const {
   j["imu_fed"] = vehicle_->source().imuFed();
   j["mocap_packets"] = m.packets;
   j["mocap_bad"] = m.bad;
+  if (m.bad > 0) j["mocap_last_bad"] = bridges::to_string(m.last_bad);
   j["poses_fed"] = vehicle_->source().posesFed();
   j["mocap_unsynced"] = vehicle_->source().mocapUnsynced();
   j["link_lost"] = loss.lost;
@@ -180,8 +181,9 @@ void Flight::summariseVehicle(FlightSummary* s) const {
                   u(c.rx_garbage_bytes) + " garbage bytes, " + u(c.rx_dropped) + " dropped); feedback " +
                   u(c.feedback) + " (" + u(c.unsynced) + " before time sync), time-sync echoes " +
                   u(c.timesync_echoes) + "\n";
-  t += "  mocap: " + u(m.packets) + " datagrams (" + u(m.bad) + " bad), poses fed " + u(vehicle_->source().posesFed()) +
-       "\n";
+  t += "  mocap: " + u(m.packets) + " datagrams (" + u(m.bad) + " bad" +
+       (m.bad > 0 ? std::string(", the newest: ") + bridges::to_string(m.last_bad) : std::string()) +
+       "), poses fed " + u(vehicle_->source().posesFed()) + "\n";
   if (loss.lost) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "  link LOST: detected on the host at t = %.3f s (last feedback read at t = %.3f s)%s\n",

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "modules/bridges/serial_bridge.hpp"
+#include "modules/core/math.hpp"
 
 namespace agi {
 
@@ -39,9 +40,13 @@ QuadState VehicleSource::truthAt(double t) const {
   const std::size_t n = truth_.size();
   const TruthPoint& newest = truth_[(truth_head_ + n - 1) % n];
   if (t >= newest.t) {
+    // Past the newest datagram (at most one mocap period plus the datagram's way here): p on v and a, q on the
+    // body rates, so that a vehicle turning at 10 rad/s is not judged against an attitude held for 2.5 ms.
     QuadState s = newest.state;
-    const double dt = std::min(t - newest.t, 0.1);
-    s.p += s.v * dt;
+    const double dt = std::min(t - newest.t, kMaxTruthExtrapolation);
+    s.p += s.v * dt + 0.5 * dt * dt * s.a;
+    s.v += s.a * dt;
+    s.q = (s.q * quatExp(s.w * dt)).normalized();
     s.t = t;
     return s;
   }
@@ -102,7 +107,13 @@ void VehicleSource::poll(double t, MeasurementSink& sink) noexcept {
         mocap_unsynced_.fetch_add(1, std::memory_order_relaxed);
         return;
       }
-      addTruth(tm, d.packet);
+      // The truth is the sending moment's (truth_t, on the vehicle's clock like t_vehicle), not the pose's.
+      const double truth_tm =
+          params_.mocap_stamp_sent
+              ? tm
+              : static_cast<double>(static_cast<std::int64_t>(std::llround(d.packet.truth_t * 1e9)) + fc_to_host_ns_ -
+                                    epoch) * 1e-9;
+      addTruth(truth_tm, d.packet);
       if (!d.packet.measured_valid()) return;
       Pose pose;
       pose.t = tm;

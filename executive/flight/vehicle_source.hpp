@@ -8,8 +8,10 @@
 // which is the flight controller's (the vehicle process runs one clock for both): it is mapped to host time with
 // the newest synced feedback's offset (host_ns - fc_ns); before the first synced feedback datagrams are
 // dropped (counted). `mocap_stamp: sent` stamps them with their sent_ns instead (no latency correction).
-// Truth: the datagrams' truth, kept in a short history and interpolated to the tick's time (linear in p, v, w;
-// slerp in q; extrapolated along v by up to 0.1 s past the newest).
+// Truth: each datagram carries the truth at the moment it was sent (truth_t, the vehicle's clock, mapped as
+// t_vehicle is; under `mocap_stamp: sent`, sent_ns), kept in a short history and interpolated to the tick's time
+// (linear in p, v, w; slerp in q); past the newest (the remainder of one mocap period) extrapolated by up to
+// 0.1 s: p with v and a (a from the last two points), q with the body rates w.
 // Link loss: no feedback for link_timeout [s] after the first one -> the link is lost (latched): the status the
 // serial bridges read says so, and the detection time (executive time and host ns) is kept for the summary.
 #include <array>
@@ -22,6 +24,8 @@
 #include "modules/bridges/serial_vehicle_status.hpp"
 
 namespace agi {
+
+inline constexpr double kMaxTruthExtrapolation = 0.1;  ///< [s] the truth is held beyond this past the newest datagram
 
 struct VehicleSourceParams {
   double link_timeout{0.1};   ///< [s] no feedback this long: link lost

@@ -56,8 +56,10 @@ void MocapReceiver::loop() {
       if (cut_.load(std::memory_order_acquire)) continue;
       MocapDatagram d;
       d.rx_ns = hostMonotonicNs();
-      if (bridges::decode_mocap_packet(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)),
-                                       d.packet) != bridges::MocapDecodeStatus::kOk) {
+      const bridges::MocapDecodeStatus status =
+          bridges::decode_mocap_packet(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), d.packet);
+      if (status != bridges::MocapDecodeStatus::kOk) {
+        last_bad_.store(status, std::memory_order_relaxed);
         bad_.fetch_add(1, std::memory_order_relaxed);
         continue;
       }
@@ -71,6 +73,7 @@ MocapReceiverCounters MocapReceiver::counters() const {
   MocapReceiverCounters c;
   c.packets = packets_.load(std::memory_order_relaxed);
   c.bad = bad_.load(std::memory_order_relaxed);
+  c.last_bad = last_bad_.load(std::memory_order_relaxed);
   c.dropped = ring_.dropped();
   return c;
 }

@@ -20,6 +20,9 @@ struct MocapDatagram {
 struct MocapReceiverCounters {
   std::uint64_t packets{0};    ///< decoded
   std::uint64_t bad{0};        ///< short, bad magic, version or CRC
+  /// Why the newest bad datagram was refused (kOk while none was): the summary names it, so that a vehicle
+  /// process of an older packet version shows as such rather than as "no poses".
+  bridges::MocapDecodeStatus last_bad{bridges::MocapDecodeStatus::kOk};
   std::uint64_t dropped{0};    ///< the tick's ring was full
 };
 
@@ -57,6 +60,7 @@ class MocapReceiver {
   std::atomic<bool> stop_{false};
   std::atomic<bool> cut_{false};
   std::atomic<std::uint64_t> packets_{0}, bad_{0};
+  std::atomic<bridges::MocapDecodeStatus> last_bad_{bridges::MocapDecodeStatus::kOk};
   std::thread thread_;
 };
 

@@ -37,7 +37,6 @@ namespace fc = firmware::control;
 constexpr std::int64_t kPeriodNs = 1'000'000;       // the firmware's 1 kHz loop
 constexpr std::int64_t kReanchorNs = 50'000'000;    // further behind than this: start a new timeline
 constexpr double kBitsPerByte = 11.0;               // start + 8 data + 2 stop
-constexpr std::size_t kTruthHistory = 512;          // [periods] >= the mocap latency in ms
 
 // The simulator's low-level controller slot, fed from outside: the speed commands the node's outputs map to.
 class MotorCommandInput final : public LowLevelController {
@@ -136,11 +135,6 @@ const char* modeName(fc::Mode m) {
   return "?";
 }
 
-struct TruthSample {
-  double t{NAN};
-  QuadState state;
-};
-
 // The running vehicle: everything sized at set-up, nothing allocated per period.
 class Vehicle {
  public:
@@ -150,8 +144,7 @@ class Vehicle {
         quiet_(quiet),
         motors_(new MotorCommandInput()),
         sim_(c.model, c.sim, std::move(c.rotors), std::unique_ptr<LowLevelController>(motors_)),
-        suite_(c.sensors, c.sim.dt),
-        truth_(std::make_unique<std::array<TruthSample, kTruthHistory>>()) {}
+        suite_(c.sensors, c.sim.dt) {}
 
   std::string start() {
     const fc::ParamCheck check = node_.init(c_.firmware.firmware, c_.firmware.node);
@@ -263,7 +256,6 @@ class Vehicle {
     }
     motors_->set(speed);
     sim_.step();
-    (*truth_)[static_cast<std::size_t>(periods_) % kTruthHistory] = {sim_.time(), sim_.state()};
     // 4. sensors.
     suite_.step(sim_);
     suite_.drain(SensorSink{[&](const ImuSample& m) {
@@ -299,14 +291,10 @@ class Vehicle {
     p.measured_p = {pose.p.x(), pose.p.y(), pose.p.z()};
     p.measured_q = {pose.q.w(), pose.q.x(), pose.q.y(), pose.q.z()};
     p.flags = pose.valid() ? bridges::kMocapFlagMeasuredValid : 0;
-    // Truth at the measurement time (the period whose end is pose.t), else the newest.
-    const auto k = static_cast<long long>(std::llround(pose.t / c_.sim.dt));
-    const TruthSample* truth = &(*truth_)[static_cast<std::size_t>(periods_) % kTruthHistory];
-    if (k >= 0) {
-      const TruthSample& s = (*truth_)[static_cast<std::size_t>(k) % kTruthHistory];
-      if (std::abs(s.t - pose.t) < 0.5 * c_.sim.dt) truth = &s;
-    }
-    const QuadState& x = truth->state;
+    // The truth now, not at the pose's measurement time: the host judges at its tick, which is nearer to this
+    // moment than to the pose's (the mocap latency earlier), so it needs to extrapolate the truth least.
+    const QuadState& x = sim_.state();
+    p.truth_t = sim_.time();
     p.truth_p = {x.p.x(), x.p.y(), x.p.z()};
     p.truth_q = {x.q.w(), x.q.x(), x.q.y(), x.q.z()};
     p.truth_v = {x.v.x(), x.v.y(), x.v.z()};
@@ -329,7 +317,6 @@ class Vehicle {
   Simulator sim_;
   SensorSuite suite_;
   firmware::node::FlightControllerNode node_;
-  std::unique_ptr<std::array<TruthSample, kTruthHistory>> truth_;
   int udp_{-1};
   sockaddr_in addr_{};
   ImuSample imu_;

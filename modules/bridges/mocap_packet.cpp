@@ -21,8 +21,9 @@ constexpr std::size_t kOffTruthP = 92;
 constexpr std::size_t kOffTruthQ = 116;
 constexpr std::size_t kOffTruthV = 148;
 constexpr std::size_t kOffTruthW = 172;
-constexpr std::size_t kOffFlags = 196;
-constexpr std::size_t kOffCrc = 197;
+constexpr std::size_t kOffTruthT = 196;
+constexpr std::size_t kOffFlags = 204;
+constexpr std::size_t kOffCrc = 205;
 static_assert(kOffCrc + 2 == kMocapPacketSize);
 
 void put_f64(std::span<std::uint8_t> out, std::size_t at, double v) noexcept {
@@ -54,6 +55,7 @@ const char* to_string(MocapDecodeStatus status) noexcept {
     case MocapDecodeStatus::kOk: return "ok";
     case MocapDecodeStatus::kShort: return "short packet";
     case MocapDecodeStatus::kBadMagic: return "bad magic";
+    case MocapDecodeStatus::kOldVersion: return "version 1 (no truth_t): the vehicle process is an older build";
     case MocapDecodeStatus::kBadVersion: return "unknown version";
     case MocapDecodeStatus::kBadCrc: return "CRC mismatch";
   }
@@ -77,6 +79,7 @@ bool encode_mocap_packet(const MocapPacket& packet, std::span<std::uint8_t> out)
   put_array(out, kOffTruthQ, packet.truth_q);
   put_array(out, kOffTruthV, packet.truth_v);
   put_array(out, kOffTruthW, packet.truth_w);
+  put_f64(out, kOffTruthT, packet.truth_t);
   bio::put_u8(out, kOffFlags, packet.flags);
   const std::uint16_t crc = agi::firmware::protocol::crc16_arc(out.first(kOffCrc));
   bio::put_u16(out, kOffCrc, crc);
@@ -84,7 +87,8 @@ bool encode_mocap_packet(const MocapPacket& packet, std::span<std::uint8_t> out)
 }
 
 MocapDecodeStatus decode_mocap_packet(std::span<const std::uint8_t> in, MocapPacket& out) noexcept {
-  if (in.size() < kMocapPacketSize) {
+  // Magic and version first, so that a shorter datagram of another version is named as such, not as short.
+  if (in.size() < kOffSequence) {
     return MocapDecodeStatus::kShort;
   }
   for (std::size_t i = 0; i < kMocapPacketMagic.size(); ++i) {
@@ -92,8 +96,15 @@ MocapDecodeStatus decode_mocap_packet(std::span<const std::uint8_t> in, MocapPac
       return MocapDecodeStatus::kBadMagic;
     }
   }
-  if (bio::get_u32(in, kOffVersion) != kMocapPacketVersion) {
+  const std::uint32_t version = bio::get_u32(in, kOffVersion);
+  if (version == 1) {
+    return MocapDecodeStatus::kOldVersion;
+  }
+  if (version != kMocapPacketVersion) {
     return MocapDecodeStatus::kBadVersion;
+  }
+  if (in.size() < kMocapPacketSize) {
+    return MocapDecodeStatus::kShort;
   }
   if (agi::firmware::protocol::crc16_arc(in.first(kOffCrc)) != bio::get_u16(in, kOffCrc)) {
     return MocapDecodeStatus::kBadCrc;
@@ -108,6 +119,7 @@ MocapDecodeStatus decode_mocap_packet(std::span<const std::uint8_t> in, MocapPac
   get_array(in, kOffTruthQ, p.truth_q);
   get_array(in, kOffTruthV, p.truth_v);
   get_array(in, kOffTruthW, p.truth_w);
+  p.truth_t = get_f64(in, kOffTruthT);
   p.flags = bio::get_u8(in, kOffFlags);
   out = p;
   return MocapDecodeStatus::kOk;

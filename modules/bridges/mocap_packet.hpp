@@ -5,14 +5,21 @@
 // latency) and, for judging the flight, the simulator's truth. Pure encode/decode, little-endian, explicit byte
 // writes (firmware/protocol/byte_io.hpp), so the layout depends on neither the compiler nor the CPU.
 //
-// Layout (offset: field), 199 bytes:
-//     0: "AGIMOCAP" (8 ASCII bytes)       8: u32 version = 1        12: u64 sequence
+// Layout (offset: field), 207 bytes:
+//     0: "AGIMOCAP" (8 ASCII bytes)       8: u32 version = 2        12: u64 sequence
 //    20: f64 t_vehicle [s]  (the vehicle's simulated time at which the pose was measured)
 //    28: i64 sent_ns [ns]   (CLOCK_MONOTONIC of the sender when the datagram left)
 //    36: f64 measured p[3] [m], world frame        60: f64 measured q (w, x, y, z), body -> world
 //    92: f64 truth p[3] [m]                        116: f64 truth q (w, x, y, z)
 //   148: f64 truth v[3] [m/s], world frame          172: f64 truth w[3] [rad/s], body frame
-//   196: u8 flags (bit 0: measured pose valid)     197: u16 CRC-16/ARC over bytes 0..196, little-endian
+//   196: f64 truth_t [s]   (the vehicle's simulated time of the truth: when the datagram was sent)
+//   204: u8 flags (bit 0: measured pose valid)     205: u16 CRC-16/ARC over bytes 0..204, little-endian
+//
+// The truth is the state at the moment of sending, not at the pose's measurement time: the host judges its
+// estimate at its tick, which is close to the sending moment; a truth the mocap latency old would have to be
+// extrapolated over that latency and its error would be counted against the estimator.
+// Version 1 (199 bytes) carried the truth at t_vehicle and no truth_t; it is refused (kOldVersion), since
+// both ends are the same `agi` binary and a mix means a stale build on one side.
 #pragma once
 
 #include <array>
@@ -22,8 +29,8 @@
 
 namespace agi::bridges {
 
-inline constexpr std::size_t kMocapPacketSize = 199;
-inline constexpr std::uint32_t kMocapPacketVersion = 1;
+inline constexpr std::size_t kMocapPacketSize = 207;
+inline constexpr std::uint32_t kMocapPacketVersion = 2;
 inline constexpr std::array<char, 8> kMocapPacketMagic{'A', 'G', 'I', 'M', 'O', 'C', 'A', 'P'};
 inline constexpr std::uint8_t kMocapFlagMeasuredValid = 0x01;
 inline constexpr std::uint16_t kMocapDefaultPort = 45454;
@@ -38,6 +45,7 @@ struct MocapPacket {
   std::array<double, 4> truth_q{1.0, 0.0, 0.0, 0.0};     // w, x, y, z
   std::array<double, 3> truth_v{};
   std::array<double, 3> truth_w{};
+  double truth_t = 0.0;       // [s] the vehicle's time of truth_* (when the datagram was sent)
   std::uint8_t flags = 0;
 
   [[nodiscard]] bool measured_valid() const noexcept { return (flags & kMocapFlagMeasuredValid) != 0; }
@@ -45,8 +53,9 @@ struct MocapPacket {
 
 enum class MocapDecodeStatus : std::uint8_t {
   kOk,
-  kShort,       // fewer than kMocapPacketSize bytes
+  kShort,       // fewer than kMocapPacketSize bytes (or than the 12 bytes of magic and version)
   kBadMagic,    // does not start with "AGIMOCAP"
+  kOldVersion,  // version 1: truth at the pose's time, no truth_t (a vehicle process from an older build)
   kBadVersion,  // a version this decoder does not read
   kBadCrc,      // CRC-16/ARC mismatch
 };

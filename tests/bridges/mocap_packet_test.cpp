@@ -7,6 +7,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <string>
 
 #include "firmware/protocol/crc.hpp"
 
@@ -24,6 +25,7 @@ MocapPacket sample() {
   p.truth_q = {1.0, 0.0, 0.0, 0.0};
   p.truth_v = {0.1, 0.2, -0.3};
   p.truth_w = {-1.0, 2.0, 3.0};
+  p.truth_t = 12.350;
   p.flags = kMocapFlagMeasuredValid;
   return p;
 }
@@ -37,14 +39,14 @@ std::uint64_t le_u64(const std::array<std::uint8_t, kMocapPacketSize>& b, std::s
 }
 
 TEST(MocapPacket, SizeIsTheSumOfTheFields) {
-  EXPECT_EQ(kMocapPacketSize, 8U + 4U + 8U + 8U + 8U + 24U + 32U + 24U + 32U + 24U + 24U + 1U + 2U);
+  EXPECT_EQ(kMocapPacketSize, 8U + 4U + 8U + 8U + 8U + 24U + 32U + 24U + 32U + 24U + 24U + 8U + 1U + 2U);
 }
 
 TEST(MocapPacket, FieldsSitAtTheDocumentedLittleEndianOffsets) {
   std::array<std::uint8_t, kMocapPacketSize> b{};
   ASSERT_TRUE(encode_mocap_packet(sample(), b));
   EXPECT_EQ(0, std::memcmp(b.data(), "AGIMOCAP", 8));
-  EXPECT_EQ(b[8], 1);
+  EXPECT_EQ(b[8], 2);
   EXPECT_EQ(b[9], 0);
   EXPECT_EQ(b[12], 0x08);  // sequence, least significant byte first
   EXPECT_EQ(b[19], 0x01);
@@ -56,10 +58,11 @@ TEST(MocapPacket, FieldsSitAtTheDocumentedLittleEndianOffsets) {
   EXPECT_EQ(std::bit_cast<double>(le_u64(b, 116)), 1.0);        // truth q w
   EXPECT_EQ(std::bit_cast<double>(le_u64(b, 148 + 16)), -0.3);  // truth v z
   EXPECT_EQ(std::bit_cast<double>(le_u64(b, 172 + 8)), 2.0);    // truth w y
-  EXPECT_EQ(b[196], kMocapFlagMeasuredValid);
-  const std::uint16_t crc = agi::firmware::protocol::crc16_arc(std::span<const std::uint8_t>(b.data(), 197));
-  EXPECT_EQ(b[197], crc & 0xFF);
-  EXPECT_EQ(b[198], crc >> 8);
+  EXPECT_EQ(std::bit_cast<double>(le_u64(b, 196)), 12.350);    // truth_t
+  EXPECT_EQ(b[204], kMocapFlagMeasuredValid);
+  const std::uint16_t crc = agi::firmware::protocol::crc16_arc(std::span<const std::uint8_t>(b.data(), 205));
+  EXPECT_EQ(b[205], crc & 0xFF);
+  EXPECT_EQ(b[206], crc >> 8);
 }
 
 TEST(MocapPacket, RoundTripGivesBackEveryField) {
@@ -77,14 +80,19 @@ TEST(MocapPacket, RoundTripGivesBackEveryField) {
   EXPECT_EQ(out.truth_q, in.truth_q);
   EXPECT_EQ(out.truth_v, in.truth_v);
   EXPECT_EQ(out.truth_w, in.truth_w);
+  EXPECT_EQ(out.truth_t, in.truth_t);
   EXPECT_TRUE(out.measured_valid());
 }
 
 TEST(MocapPacket, ShortBufferIsRefusedOnEncodeAndDecode) {
   std::array<std::uint8_t, kMocapPacketSize - 1> small{};
   EXPECT_FALSE(encode_mocap_packet(sample(), small));
+  std::array<std::uint8_t, kMocapPacketSize> whole{};
+  ASSERT_TRUE(encode_mocap_packet(sample(), whole));
   MocapPacket out;
-  EXPECT_EQ(decode_mocap_packet(small, out), MocapDecodeStatus::kShort);
+  // A good start cut one byte short: magic and version read, the rest is missing.
+  EXPECT_EQ(decode_mocap_packet(std::span<const std::uint8_t>(whole.data(), kMocapPacketSize - 1), out),
+            MocapDecodeStatus::kShort);
 }
 
 TEST(MocapPacket, BadMagicVersionAndCrcAreEachReported) {
@@ -95,14 +103,29 @@ TEST(MocapPacket, BadMagicVersionAndCrcAreEachReported) {
   b[0] = 'X';
   EXPECT_EQ(decode_mocap_packet(b, out), MocapDecodeStatus::kBadMagic);
   b = good;
-  b[8] = 2;
+  b[8] = 3;
   EXPECT_EQ(decode_mocap_packet(b, out), MocapDecodeStatus::kBadVersion);
   b = good;
   b[100] ^= 0x10U;
   EXPECT_EQ(decode_mocap_packet(b, out), MocapDecodeStatus::kBadCrc);
   b = good;
-  b[198] ^= 0x01U;
+  b[206] ^= 0x01U;
   EXPECT_EQ(decode_mocap_packet(b, out), MocapDecodeStatus::kBadCrc);
+}
+
+// A version-1 datagram (199 bytes, truth at the pose's time) is named as the old version, not as short or bad.
+TEST(MocapPacket, AVersionOneDatagramIsRefusedAsTheOldVersion) {
+  std::array<std::uint8_t, 199> v1{};
+  std::memcpy(v1.data(), "AGIMOCAP", 8);
+  v1[8] = 1;
+  const std::uint16_t crc = agi::firmware::protocol::crc16_arc(std::span<const std::uint8_t>(v1.data(), 197));
+  v1[197] = static_cast<std::uint8_t>(crc & 0xFF);
+  v1[198] = static_cast<std::uint8_t>(crc >> 8);
+  MocapPacket out;
+  EXPECT_EQ(decode_mocap_packet(v1, out), MocapDecodeStatus::kOldVersion);
+  EXPECT_NE(std::string(to_string(MocapDecodeStatus::kOldVersion)).find("version 1"), std::string::npos);
+  std::array<std::uint8_t, 11> stub{};  // not even magic and version
+  EXPECT_EQ(decode_mocap_packet(stub, out), MocapDecodeStatus::kShort);
 }
 
 TEST(MocapPacket, DecodeLeavesTheOutputUntouchedOnError) {

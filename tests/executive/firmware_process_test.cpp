@@ -109,6 +109,8 @@ TEST(FirmwareProcess, HostArmsOverThePtyGetsFeedbackAt500HzAndMocapAndTheVehicle
   bool saw_armed_mode = false;
   double max_truth_z = -1.0;
   double max_measured_z = -1.0;
+  double truth_lead_min = 1e9;   // [s] truth_t - t_vehicle: the truth is the sending moment's, the pose is older
+  double truth_lead_max = -1e9;
   std::uint64_t last_seq = 0;
   bool seq_increasing = true;
   const auto t0 = Clock::now();
@@ -156,6 +158,8 @@ TEST(FirmwareProcess, HostArmsOverThePtyGetsFeedbackAt500HzAndMocapAndTheVehicle
       if (mocap_total > 1 && p.sequence <= last_seq) seq_increasing = false;
       last_seq = p.sequence;
       max_truth_z = std::max(max_truth_z, p.truth_p[2]);
+      truth_lead_min = std::min(truth_lead_min, p.truth_t - p.t_vehicle);
+      truth_lead_max = std::max(truth_lead_max, p.truth_t - p.t_vehicle);
       if (p.measured_valid()) max_measured_z = std::max(max_measured_z, p.measured_p[2]);
     }
     std::this_thread::sleep_for(std::chrono::microseconds(500));
@@ -178,6 +182,8 @@ TEST(FirmwareProcess, HostArmsOverThePtyGetsFeedbackAt500HzAndMocapAndTheVehicle
   EXPECT_TRUE(seq_increasing);
   EXPECT_GT(max_truth_z, 0.5);  // 1.3 x hover thrust for 3.4 s: it lifts off
   EXPECT_GT(max_measured_z, 0.5);
+  EXPECT_NEAR(truth_lead_min, 0.005, 1.5e-3) << "the pose is measured the mocap latency (5 ms) before it is sent";
+  EXPECT_NEAR(truth_lead_max, 0.005, 1.5e-3);
   EXPECT_EQ(decoder.counters().frames_rejected(), 0U);
   EXPECT_NE(stdout_text.find("link load"), std::string::npos);
   EXPECT_FALSE(exists(tty));  // the link is removed at exit

@@ -11,16 +11,22 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <thread>
 #include <vector>
 
 #include "executive/links/serial_port.hpp"
 #include "fake_firmware.hpp"
+#include "modules/core/math.hpp"
 
 namespace agi {
 namespace {
 
 using namespace std::chrono_literals;
+
+constexpr double kYawRate = 20.0;  // [rad/s]
 
 struct RecordingSink final : MeasurementSink {
   double now{0.0};
@@ -56,7 +62,8 @@ TEST(SerialLinkLoss, FeedbackAndPosesAreStampedAndTheLossIsDetectedAfterTheTimeo
   test::FakeFirmware firmware(pty.master);
   firmware.start();
 
-  // Mocap at 200 Hz: measured 5 ms before it is sent, on the FC's clock; truth moving at 1 m/s along x.
+  // Mocap at 200 Hz: measured 5 ms before it is sent, on the FC's clock; the truth (at the sending moment) moving
+  // at 1 m/s along x and turning at kYawRate about z.
   std::atomic<bool> stop{false};
   std::thread sender([&] {
     const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -68,12 +75,16 @@ TEST(SerialLinkLoss, FeedbackAndPosesAreStampedAndTheLossIsDetectedAfterTheTimeo
     while (!stop.load()) {
       bridges::MocapPacket p;
       p.sequence = seq++;
-      const std::int64_t fc_ns = hostMonotonicNs() - test::FakeFirmware::kClockOffsetNs - 5'000'000;
-      p.t_vehicle = static_cast<double>(fc_ns) * 1e-9;
+      const std::int64_t fc_now_ns = hostMonotonicNs() - test::FakeFirmware::kClockOffsetNs;
+      p.t_vehicle = static_cast<double>(fc_now_ns - 5'000'000) * 1e-9;
       p.sent_ns = hostMonotonicNs();
       p.measured_p = {p.t_vehicle, 0.0, 1.0};
-      p.truth_p = {p.t_vehicle, 0.0, 1.0};
+      p.truth_t = static_cast<double>(fc_now_ns) * 1e-9;
+      p.truth_p = {p.truth_t, 0.0, 1.0};
       p.truth_v = {1.0, 0.0, 0.0};
+      const Quaternion q = quatFromYaw(kYawRate * std::fmod(p.truth_t, 2.0 * std::numbers::pi / kYawRate));
+      p.truth_q = {q.w(), q.x(), q.y(), q.z()};
+      p.truth_w = {0.0, 0.0, kYawRate};
       p.flags = bridges::kMocapFlagMeasuredValid;
       std::array<std::uint8_t, bridges::kMocapPacketSize> buf{};
       if (bridges::encode_mocap_packet(p, buf)) {
@@ -95,16 +106,23 @@ TEST(SerialLinkLoss, FeedbackAndPosesAreStampedAndTheLossIsDetectedAfterTheTimeo
   double detected_at = NAN;
   double truth_x = NAN;
   double expected_x = NAN;
+  std::vector<double> yaw_error;  // [rad] truth at the tick against the true yaw at the tick
   auto next = start;
   for (int k = 0; k < 750; ++k) {  // 1.5 s at 500 Hz
     const double t = k * 0.002;
     sink.now = t;
     source.poll(t, sink);
     bridge.send(Command::off(t));
+    const double fc_t = static_cast<double>(source.epochNs() + static_cast<std::int64_t>(t * 1e9) -
+                                            test::FakeFirmware::kClockOffsetNs) * 1e-9;
     if (k == 400) {
       truth_x = sink.last_truth.p.x();
-      expected_x = static_cast<double>(source.epochNs() + static_cast<std::int64_t>(t * 1e9) -
-                                       test::FakeFirmware::kClockOffsetNs) * 1e-9;
+      expected_x = fc_t;
+    }
+    if (k >= 300 && k < 500) {
+      const double expected_yaw = kYawRate * std::fmod(fc_t, 2.0 * std::numbers::pi / kYawRate);
+      const double e = yawOf(sink.last_truth.q) - expected_yaw;
+      yaw_error.push_back(std::abs(std::atan2(std::sin(e), std::cos(e))));
     }
     if (k == 500) {
       firmware.serving.store(false);
@@ -125,6 +143,10 @@ TEST(SerialLinkLoss, FeedbackAndPosesAreStampedAndTheLossIsDetectedAfterTheTimeo
   EXPECT_GT(sink.truths, 500u);
   // The truth at the tick is where the vehicle is at the tick (x = FC time in s).
   EXPECT_NEAR(truth_x, expected_x, 0.003);
+  // Between datagrams (5 ms apart here) the attitude turns on with w: held, it would lag by half a period on
+  // average, kYawRate * 2.5 ms = 0.05 rad.
+  std::printf("yaw error at the tick: median %.4f rad\n", median(yaw_error));
+  EXPECT_LT(median(yaw_error), 0.015) << "the truth's attitude is extrapolated with the body rates";
   EXPECT_TRUE(status.link_lost);
   ASSERT_FALSE(std::isnan(detected_at));
   const double delay = detected_at - stopped_at;
