@@ -241,6 +241,10 @@ class Vehicle {
     in.imu.gyro = {imu_.gyro.x(), imu_.gyro.y(), imu_.gyro.z()};
     in.imu.accel = {imu_.acc.x(), imu_.acc.y(), imu_.acc.z()};
     in.imu.valid = have_imu_;
+    // The sample is older than this period (the IMU's latency, and it was delivered after the last physics
+    // step): the vehicle's clock is the firmware's, so its measurement time is the stamp the feedback carries.
+    in.imu_time_known = have_imu_;
+    in.imu_time_us = have_imu_ ? static_cast<std::uint64_t>(std::llround(imu_.t * 1e6)) : 0U;
     for (std::size_t i = 0; i < 4; ++i)
       in.rpm.omega[i] = erpmQuantisedSpeed(sim_.rotorSpeeds()(static_cast<int>(i)), c_.firmware.pole_pairs);
     in.rpm.valid = c_.firmware.erpm && telemetry_started_;

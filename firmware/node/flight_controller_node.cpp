@@ -127,7 +127,8 @@ void FlightControllerNode::send_feedback(std::uint64_t now_us, const NodeInputs&
   f.battery_current_a = in.battery_current_a;
   f.control_mode = protocol_mode_of(out.mode);
   const std::uint32_t before = counters_.frames_out;
-  send(pr::make_feedback_message(now_us * 1000U, f));
+  const std::uint64_t stamp_us = in.imu_time_known ? in.imu_time_us : now_us;
+  send(pr::make_feedback_message(stamp_us * 1000U, f));
   if (counters_.frames_out != before) ++counters_.feedback_out;
 }
 

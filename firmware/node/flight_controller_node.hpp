@@ -20,7 +20,7 @@
 // rotor speeds [rad/s] from eRPM (rotor type 2) or, without valid eRPM, the normalised motor commands (type 1);
 // quaternion: identity (1, 0, 0, 0), since this firmware runs no attitude estimator (the host's EKF estimates
 // attitude); battery voltage [V] and current [A] as given to step(); control mode per command_map.hpp.
-// Message time = node time [ns] = now_us * 1000.
+// Message time = node time [ns] of the IMU sample it carries (NodeInputs::imu_time_us), else now_us * 1000.
 //
 // TX: whole frames or nothing (TxBuffer); a frame that does not fit is dropped and counted in tx_full, never
 // blocking the loop. Every function is noexcept, allocation-free; receive() and step() run in one context.
@@ -50,6 +50,11 @@ struct NodeParams {
 /// What the board (or the simulator) measured this period.
 struct NodeInputs {
   control::ImuSample imu{};
+  /// When the IMU sample was taken, node time [us] (a driver's data-ready stamp), if the board knows it. The
+  /// FEEDBACK message is stamped with it, so that the host fuses the sample at the time it was measured rather
+  /// than at the (later) period that forwards it; unknown: the period's now_us.
+  std::uint64_t imu_time_us{0};
+  bool imu_time_known{false};
   control::RotorSpeeds rpm{};      ///< mechanical [rad/s], from eRPM / pole pairs
   float battery_voltage_v{0.0F};
   float battery_current_a{0.0F};

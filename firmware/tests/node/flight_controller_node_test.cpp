@@ -120,6 +120,23 @@ TEST_F(FlightControllerNodeTest, AnswersWithFeedbackAt500HzCarryingTheSensorsOfT
   EXPECT_EQ(host.last(pr::Mode::kFeedback).time_ns, 1000U * 1000U * 1000U);  // node time [ns]
 }
 
+// A board that knows when its IMU sample was taken stamps the feedback with that time, not the period's.
+TEST_F(FlightControllerNodeTest, FeedbackCarriesTheImuSampleTimeWhenTheBoardKnowsIt) {
+  in.imu_time_known = true;
+  for (int i = 0; i < 10; ++i) {
+    in.imu_time_us = t_us - 1000;  // the sample of two periods ago (the next step advances t_us by 1 ms)
+    step();
+  }
+  host.read(node);
+  ASSERT_EQ(host.count(pr::Mode::kFeedback), 5U);
+  EXPECT_EQ(host.last(pr::Mode::kFeedback).time_ns, (t_us - 2000U) * 1000U);
+  in.imu_time_known = false;
+  step();
+  step();
+  host.read(node);
+  EXPECT_EQ(host.last(pr::Mode::kFeedback).time_ns, t_us * 1000U);
+}
+
 TEST_F(FlightControllerNodeTest, ArmingSequenceOffArmRotorThrustSpinsTheMotors) {
   send(mode_frame(pr::Mode::kOff));
   EXPECT_EQ(step().mode, Mode::kOff);
