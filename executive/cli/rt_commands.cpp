@@ -1,14 +1,31 @@
 // `agi rt-check` and `agi rt-bench`: is this machine ready for real-time flight, and how the loop does on it.
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "bench/system/rt_bench.hpp"
 #include "executive/cli/commands.hpp"
+#include "hardware/serial_check/serial_check.hpp"
 #include "rt_tools/command_line.hpp"
+#include "rt_tools/json_text.hpp"
 #include "rt_tools/rt_check.hpp"
 
 namespace agi::cli {
+
+namespace {
+
+// The worst verdict over the ports ("none" when there is no port): a flight over a serial line needs every port
+// it names to be OK, and a WARN (the FTDI latency timer above 1 ms) costs it the 2 ms period of a 500 Hz link.
+std::string serialVerdict(const std::vector<hardware::SerialPortFinding>& findings) {
+  if (findings.empty()) return "none";
+  hardware::SerialVerdict worst = hardware::SerialVerdict::kOk;
+  for (const hardware::SerialPortFinding& f : findings) worst = std::max(worst, f.verdict);
+  return hardware::toString(worst);
+}
+
+}  // namespace
 
 int runRtCheck(const std::vector<std::string>& args) {
   auto app = makeApp("agi rt-check", "Is this machine ready for real-time flight (kernel, isolated cores, governor, "
@@ -19,11 +36,36 @@ int runRtCheck(const std::vector<std::string>& args) {
       ->check(integerAtLeast(-1))->type_name("N");
   app->add_option("--priority", options.priority, "the SCHED_FIFO priority to probe and to require")
       ->check(integerInRange(1, 99))->type_name("P");
+  std::vector<std::string> ports;
+  std::string serial_root = "/";
+  app->add_option("--port", ports, "also check this serial port (repeatable; the link ports ttyUSB*, ttyACM*, "
+                                   "ttyTHS*, ttyAMA* are found by themselves)")->type_name("PATH");
+  app->add_option("--serial-root", serial_root,
+                  "read the serial ports' dev/, sys/ and etc/ under this folder (a fake tree for tests; then "
+                  "regular files count as devices)")->capture_default_str()->type_name("DIR");
   app->add_flag("--json", json, "the report as one line of JSON on stdout (the text goes to stderr)");
   if (const std::optional<int> code = parse(*app, args)) return *code;
   const rt::RtCheckReport report = rt::runRtCheck(options);
-  std::fputs(report.toText().c_str(), json ? stderr : stdout);
-  if (json) std::printf("%s\n", report.toJson().c_str());
+  // The link to the flight controller is part of the loop's timing: the same check as `agi hardware serial-check`.
+  hardware::SerialCheckRoots roots;
+  const std::filesystem::path r(serial_root);
+  roots.dev = (r / "dev").string();
+  roots.sys = (r / "sys").string();
+  roots.etc = (r / "etc").string();
+  roots.require_char_device = serial_root == "/";
+  roots.extra_ports = ports;
+  const std::vector<hardware::SerialPortFinding> findings = hardware::checkSerialPorts(roots);
+  std::string text = report.toText();
+  text += hardware::formatSerialFindings(findings);
+  text += "serial verdict: " + serialVerdict(findings) + "\n";
+  std::fputs(text.c_str(), json ? stderr : stdout);
+  if (json) {
+    // Both reports are compact JSON of their own; merged, not re-formatted (dump() keeps that compact form).
+    json::Json j = json::Json::parse(report.toJson());
+    j["serial_ports"] = json::Json::parse(hardware::serialFindingsJson(findings))["ports"];
+    j["serial_verdict"] = serialVerdict(findings);
+    std::printf("%s\n", j.dump().c_str());
+  }
   return 0;
 }
 

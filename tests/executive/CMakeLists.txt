@@ -44,6 +44,10 @@ add_test(NAME Agi.RtBenchShortRunHasNoAllocationsInTheLoop
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Agi.RtBenchShortRunHasNoAllocationsInTheLoop PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"allocations_in_loop\": 0," TIMEOUT 120 RUN_SERIAL TRUE)
+add_test(NAME Agi.RtCheckReportsTheSerialPortsAndTheFtdiLatencyTimer
+         COMMAND ${CMAKE_COMMAND} -DAGI=$<TARGET_FILE:agi> -DDIR=${CMAKE_BINARY_DIR}/test_out/rt_check_serial
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/rt_check_serial_test.cmake)
+set_tests_properties(Agi.RtCheckReportsTheSerialPortsAndTheFtdiLatencyTimer PROPERTIES TIMEOUT 60)
 add_test(NAME Agi.CompareFliesOneMissionWithSeveralPipelines
          COMMAND agi compare configs/circle.yaml --pipeline configs/common/geometric_pipeline.yaml
                  --pipeline configs/common/geometric_pipeline.yaml --quiet --no-plot --json
