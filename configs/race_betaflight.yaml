@@ -10,7 +10,7 @@ vehicle:
   pty_owner: vehicle
   feedback: none                # SBUS is one-way: the mocap datagrams show the vehicle alive
   baud: 115200                  # the host side of a pty ignores it; the vehicle emulates the 100000-baud line
-  link_timeout: 0.1
+  link_timeout: 0.3             # [s] no mocap this long: lost (the machine here stalls up to 0.1 s at times)
   mocap_port: 0
   start_timeout: 60             # the SITL applies its settings and restarts before the line appears
 executive:
@@ -32,3 +32,4 @@ mission:
   arm_after: 1.5                  # Betaflight wants a live receiver with the arm switch low before it arms
   hover_before: 1.0
   hover_after: 1.0
+  timeout: 90

@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "executive/flight/path_latency_stand.hpp"
 #include "modules/core/command.hpp"
 #include "modules/core/params.hpp"
 #include "modules/core/quadrotor.hpp"
@@ -124,6 +126,10 @@ int runLatencyStandCommand(const std::vector<std::string>& args, const std::stri
       ->check(CLI::IsMember({"thrust", "speed"}))->type_name("thrust|speed");
   app->add_option("--csv", csv, "fit a real stand's recording: t [s], command [N], force [N], with a header")
       ->type_name("FILE");
+  std::vector<std::string> paths;
+  app->add_option("--path", paths, "a flight configuration with a vehicle: section: the stand through its real "
+                                   "path (vehicle process, line, bridge, flight controller), repeatable")
+      ->type_name("CONFIG");
   app->add_flag("--json", json, "the fits as one line of JSON on stdout (the table goes to stderr)");
   if (const std::optional<int> code = cli::parse(*app, args)) return *code;
   if (!shape_name.empty()) shape = shape_name == "thrust" ? LagShape::kThrust : LagShape::kRotorSpeed;
@@ -135,6 +141,17 @@ int runLatencyStandCommand(const std::vector<std::string>& args, const std::stri
     r.name = csv;
     r.fit = fitLatency(readLoadCellCsv(csv), s);
     results.push_back(r);
+  } else if (!paths.empty()) {
+    // Through each flight's own path (executive/flight/path_latency_stand.hpp): measured, nothing configured in.
+    for (const std::string& config : paths) {
+      if (!json) std::fprintf(stderr, "[agi latency-stand] %s: starting its vehicle, stepping the thrust\n", config.c_str());
+      const std::string stem = std::filesystem::path(config).stem().string();
+      const PathStandResult p = runPathLatencyStand(config, "out/latency_stand/" + stem);
+      Result r;
+      r.name = stem;
+      r.fit = p.fit;
+      results.push_back(r);
+    }
   } else {
     const QuadrotorModel model = QuadrotorModel::fromFile(source_dir + "/hardware/quads/kingfisher.yaml");
     if (!(o.idle > 0.0 && o.step > o.idle && o.step <= 0.8 * model.collectiveThrustMax())) {
@@ -147,10 +164,10 @@ int runLatencyStandCommand(const std::vector<std::string>& args, const std::stri
   }
 
   std::FILE* text = json ? stderr : stdout;  // with --json, stdout holds the JSON only
-  std::fprintf(text, "%-12s %-7s %10s %10s %10s %10s %8s %8s %8s\n", "config", "shape", "dead [ms]", "true [ms]",
+  std::fprintf(text, "%-22s %-7s %10s %10s %10s %10s %8s %8s %8s\n", "config", "shape", "dead [ms]", "true [ms]",
               "tau [ms]", "true [ms]", "F0 [N]", "F1 [N]", "rms");
   for (const Result& r : results) {
-    std::fprintf(text, "%-12s %-7s %10s %10s %10s %10s %8.3f %8.3f %8.4f\n", r.name.c_str(),
+    std::fprintf(text, "%-22s %-7s %10s %10s %10s %10s %8.3f %8.3f %8.4f\n", r.name.c_str(),
                 r.fit.shape == LagShape::kThrust ? "thrust" : "speed", ms(r.fit.dead_time).c_str(),
                 ms(r.true_dead_time).c_str(), ms(r.fit.tau).c_str(), ms(r.true_tau).c_str(), r.fit.force0(),
                 r.fit.force1(), r.fit.rms);

@@ -15,7 +15,7 @@ betaflight:
   settings: ../betaflight/sitl_settings.txt
   fifo_priority: 60             # SCHED_FIFO when allowed (root, or RLIMIT_RTPRIO): its clock follows packet arrival
   loop_fifo_priority: 60
-  rc_period: 0.002              # [s] RC packets to the SITL every 2 ms (a frame reaches it every 4 ms)
+  rc_period: 0.002
 input: {type: sbus, receiver_timeout: 0.1}
 mocap: {port: 45454}
 start: {position: [0.0, 0.0, 0.0], yaw: 0.0}      # --start overrides it

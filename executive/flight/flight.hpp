@@ -51,6 +51,11 @@ struct FlightSummary {
   double max_rotor_command_n{0.0};  ///< largest single-rotor thrust commanded over the reference [N]
   std::size_t gates_passed{0};
   std::size_t gates_total{0};
+  /// Command latency of this flight's own path to the rotors (dead time and first-order lag of a collective-thrust
+  /// step, the latency stand run through that path: executive/flight/path_latency_stand.hpp); set by `agi
+  /// compare`, NaN otherwise.
+  double dead_time_ms{NAN};
+  double tau_ms{NAN};
   std::string controller;       ///< the pipeline's cascade, e.g. "mpc+indi"
   rt::LatencyStats outer_time;  ///< outer controller compute time per call, whole flight
   rt::LatencyStats inner_time;  ///< inner controller compute time per call (count 0 without one)

@@ -1,4 +1,5 @@
 // What a flight did: its summary computed from the log, as text and as JSON.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -25,6 +26,8 @@ std::string FlightSummary::toJson() const {
   j["peak_acc_g"] = peak_acc_mps2 / kGravity;
   j["gates_passed"] = gates_passed;
   j["gates_total"] = gates_total;
+  j["dead_time_ms"] = dead_time_ms;
+  j["tau_ms"] = tau_ms;
   j["reference_duration_s"] = reference_duration_s;
   j["flight_time_s"] = flight_time_s;
   j["max_thrust_n"] = max_thrust_n;
@@ -73,6 +76,13 @@ std::string FlightSummary::toText() const {
                 peak_acc_mps2 / kGravity, reference_duration_s, flight_time_s, ticks, wall_time_s,
                 wall_time_s > 0.0 ? flight_time_s / wall_time_s : 0.0, log_dir.c_str());
   std::string text = buf;
+  if (std::isfinite(dead_time_ms)) {
+    std::snprintf(buf, sizeof buf,
+                  "  command latency (the latency stand through this flight's path): dead time %.1f ms, time "
+                  "constant %.1f ms\n",
+                  dead_time_ms, tau_ms);
+    text += buf;
+  }
   if (!inputs_file.empty()) text += "  inputs: " + inputs_file + " (agi replay " + inputs_file + ")\n";
   if (!trace_file.empty()) text += "  trace: " + trace_file + " (agi trace report " + trace_file + ")\n";
   if (!ipc_processes.empty()) {

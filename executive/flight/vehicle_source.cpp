@@ -25,6 +25,7 @@ void VehicleSource::addTruth(double t, const bridges::MocapPacket& p) {
   s.q = Quaternion(p.truth_q[0], p.truth_q[1], p.truth_q[2], p.truth_q[3]).normalized();
   s.v = Vector3(p.truth_v[0], p.truth_v[1], p.truth_v[2]);
   s.w = Vector3(p.truth_w[0], p.truth_w[1], p.truth_w[2]);
+  s.f = Vector4(p.truth_f[0], p.truth_f[1], p.truth_f[2], p.truth_f[3]);
   // The acceleration from the previous point (the datagram carries none).
   if (truth_count_ > 0) {
     const TruthPoint& prev = truth_[(truth_head_ + truth_.size() - 1) % truth_.size()];
@@ -61,6 +62,7 @@ QuadState VehicleSource::truthAt(double t) const {
       s.p = a.state.p + u * (b.state.p - a.state.p);
       s.v = a.state.v + u * (b.state.v - a.state.v);
       s.w = a.state.w + u * (b.state.w - a.state.w);
+      s.f = a.state.f + u * (b.state.f - a.state.f);
       s.q = a.state.q.slerp(u, b.state.q);
       return s;
     }

@@ -92,6 +92,9 @@ class BetaflightSitlLoop {
   void clearRcChannels() { rc_override_ = false; }
   /// Stops (false) or resumes the RC stream (receiver failsafe tests).
   void setRcStreaming(bool on) { rc_streaming_ = on; }
+  /// Sends the RC packet after this step instead of at the next rc_period slot (then every rc_period again):
+  /// a receiver that forwards each frame as it arrives, so that the firmware sees the frames' own rate.
+  void sendRcNow() { next_rc_t_ = -1e300; }
 
   /// Runs duration_s of wall-clock (and simulated) time, calling on_step after each simulator step (it may call
   /// the setters above). kFailed if the simulator failed (non-finite state), kInvalidInput if a command could not

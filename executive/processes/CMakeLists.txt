@@ -9,7 +9,7 @@ target_link_libraries(agi_processes PUBLIC agi_ipc_links agi_ipc agi_estimators 
 
 # `agi firmware`: the simulated vehicle behind a serial line (own library: it needs no iceoryx).
 add_library(agi_firmware_process STATIC firmware_process.cpp)
-target_link_libraries(agi_firmware_process PUBLIC agi_sim agi_hardware agi_mocap_packet agi_process_signals
+target_link_libraries(agi_firmware_process PUBLIC agi_sim agi_vehicle_process_io agi_process_signals
                                            PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
 # `agi betaflight`: the simulated vehicle around the genuine Betaflight SITL (its program's default path from
 # tools/betaflight; the SITL is built by `cmake --build build --target betaflight_sitl`, not by ALL).

@@ -233,15 +233,16 @@ class BetaflightVehicle {
       streaming_ = signal;
       loop_->setRcStreaming(signal);
     } else {
-      radio_.deliver(x.t, [this](double t_arrive, std::span<const std::uint8_t> bytes) { onboard_.receive(t_arrive, bytes); });
+      // The onboard computer forwards each packet as it arrives (Betaflight then sees the radio's packet rate).
+      const int delivered = radio_.deliver(
+          x.t, [this](double t_arrive, std::span<const std::uint8_t> bytes) { onboard_.receive(t_arrive, bytes); });
+      if (delivered > 0) loop_->sendRcNow();
       Command command;
       onboard_.update(x.t, &command);
       // Betaflight takes collective thrust and body rates over RC only: the pilot's armed idle (four equal rotor
-      // thrusts) is that collective thrust with the sticks centred (throttle low); other single-rotor packets
-      // fly nothing here.
-      if (sbus::isArmedIdle(command)) {
-        command = Command::collectiveThrustBodyRates(x.t, command.thrusts.sum(), Vector3::Zero());
-      }
+      // thrusts) is the throttle low with the sticks centred (Betaflight arms only with the throttle low and idles
+      // the motors itself), as the SBUS bridge sends it; other single-rotor packets fly nothing here.
+      if (sbus::isArmedIdle(command)) command = Command::collectiveThrustBodyRates(x.t, 0.0, Vector3::Zero());
       const bool armed = onboard_.state() == OffboardVehicleState::kActive &&
                          command.mode == CommandMode::kCollectiveThrustBodyRates;
       loop_->setArmed(armed);
@@ -283,6 +284,7 @@ class BetaflightVehicle {
             return;
           }
           loop_->setRcChannels(rcPacketFromSbus(frame, t));
+          loop_->sendRcNow();  // a receiver hands each frame on as it completes
         });
       }
       if (pending_count_ == 0) credit_ = std::min(credit_, 1.0);  // an idle line banks no bytes
@@ -364,6 +366,9 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
   std::string start;
   app.add_option("--start", start, "where the vehicle stands: x,y,z,yaw [m, m, m, rad] (default: the config's start)");
   app.add_flag("--quiet", quiet, "no progress lines");
+  bool stand = false;
+  app.add_flag("--stand", stand, "hold the vehicle on a load cell (too heavy to lift: weight 90 % of the rotors' "
+                                 "maximum thrust), for the latency stand through this path");
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
     app.parse(reversed);
@@ -381,6 +386,7 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
     return 2;
   }
   if (mocap_port >= 0) cfg->mocap_port = mocap_port;
+  if (stand) cfg->sim.disturbance.added_mass = 0.9 * cfg->model.collectiveThrustMax() / kGravity - cfg->model.mass;
   if (!start.empty()) {
     double x = NAN, y = NAN, z = NAN, yaw = NAN;
     char tail = 0;
@@ -441,6 +447,8 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "agi betaflight: %s\n", e.what());
     rc = 2;
   }
+  // Betaflight's own last words (its 1 Hz status and "Arming disabled" lines) for the log: stderr, vehicle.err.log.
+  std::fprintf(stderr, "agi betaflight: the SITL's last output:\n%s\n", sitl.outputTail(3000).c_str());
   port.close();
   sitl.stop();
   return rc;

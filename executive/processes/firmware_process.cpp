@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 
+#include "executive/processes/mocap_sender.hpp"
 #include "executive/processes/process_signals.hpp"
 #include "firmware/node/flight_controller_node.hpp"
 #include "hardware/serial_port.hpp"
@@ -155,17 +156,10 @@ class Vehicle {
     s.q = Quaternion(Eigen::AngleAxisd(c_.start_yaw, Vector3::UnitZ()));
     if (sim_.reset(s, RotorStart::kStopped) != Status::kOk) return "start state rejected by the simulator";
     suite_.reset();
-    if (c_.mocap_port > 0) {
-      udp_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-      if (udp_ < 0) return std::string("socket: ") + std::strerror(errno);
-      addr_.sin_family = AF_INET;
-      addr_.sin_port = htons(static_cast<std::uint16_t>(c_.mocap_port));
-      addr_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    }
+    if (std::string e = mocap_.open(c_.mocap_port); !e.empty()) return e;
     return {};
   }
 
-  ~Vehicle() { hardware::closeFd(udp_); }
 
   void run(double duration) {
     const double bytes_per_period = c_.baud / kBitsPerByte * static_cast<double>(kPeriodNs) * 1e-9;
@@ -209,8 +203,8 @@ class Vehicle {
                  static_cast<unsigned long long>(rx_bytes_), n.frames_in, n.messages_in, n.commands_in,
                  d.frames_rejected(), d.bytes_dropped, n.refusals, n.timeouts,
                  static_cast<unsigned long long>(tx_bytes_), n.frames_out, n.feedback_out, n.tx_full, 100.0 * load(),
-                 c_.baud, static_cast<unsigned long long>(mocap_sent_), c_.mocap_port,
-                 static_cast<unsigned long long>(mocap_errors_));
+                 c_.baud, static_cast<unsigned long long>(mocap_.sent()), c_.mocap_port,
+                 static_cast<unsigned long long>(mocap_.errors()));
   }
 
  private:
@@ -222,7 +216,7 @@ class Vehicle {
   void progress(std::FILE* out) const {
     std::fprintf(out, "agi firmware: t %.1f s, mode %s, z %.3f m, rx %u frames, tx %u frames, load %.1f %%, mocap %llu\n",
                  sim_.time(), modeName(node_.mode()), sim_.state().p.z(), node_.counters().frames_in,
-                 node_.counters().frames_out, 100.0 * load(), static_cast<unsigned long long>(mocap_sent_));
+                 node_.counters().frames_out, 100.0 * load(), static_cast<unsigned long long>(mocap_.sent()));
     std::fflush(out);
   }
 
@@ -267,7 +261,7 @@ class Vehicle {
                               imu_ = m;
                               have_imu_ = true;
                             },
-                            [&](const Pose& m) { sendMocap(m); }, [&](const RotorSpeedSample&) {},
+                            [&](const Pose& m) { mocap_.send(m, sim_.state()); }, [&](const RotorSpeedSample&) {},
                             [&](const BatterySample& m) {
                               battery_v_ = m.voltage;
                               battery_a_ = m.current;
@@ -287,34 +281,6 @@ class Vehicle {
     }
   }
 
-  void sendMocap(const Pose& pose) {
-    if (udp_ < 0) return;
-    bridges::MocapPacket p;
-    p.sequence = mocap_seq_++;
-    p.t_vehicle = pose.t;
-    p.sent_ns = monotonicNs();
-    p.measured_p = {pose.p.x(), pose.p.y(), pose.p.z()};
-    p.measured_q = {pose.q.w(), pose.q.x(), pose.q.y(), pose.q.z()};
-    p.flags = pose.valid() ? bridges::kMocapFlagMeasuredValid : 0;
-    // The truth now, not at the pose's measurement time: the host judges at its tick, which is nearer to this
-    // moment than to the pose's (the mocap latency earlier), so it needs to extrapolate the truth least.
-    const QuadState& x = sim_.state();
-    p.truth_t = sim_.time();
-    p.truth_p = {x.p.x(), x.p.y(), x.p.z()};
-    p.truth_q = {x.q.w(), x.q.x(), x.q.y(), x.q.z()};
-    p.truth_v = {x.v.x(), x.v.y(), x.v.z()};
-    p.truth_w = {x.w.x(), x.w.y(), x.w.z()};
-    std::array<std::uint8_t, bridges::kMocapPacketSize> bytes{};
-    if (!bridges::encode_mocap_packet(p, bytes)) return;
-    const ssize_t n = ::sendto(udp_, bytes.data(), bytes.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&addr_),
-                               sizeof addr_);
-    if (n == static_cast<ssize_t>(bytes.size())) {
-      ++mocap_sent_;
-    } else {
-      ++mocap_errors_;
-    }
-  }
-
   VehicleConfig& c_;
   int fd_;
   bool quiet_;
@@ -322,8 +288,7 @@ class Vehicle {
   Simulator sim_;
   SensorSuite suite_;
   firmware::node::FlightControllerNode node_;
-  int udp_{-1};
-  sockaddr_in addr_{};
+  MocapSender mocap_;
   ImuSample imu_;
   bool have_imu_{false};
   bool telemetry_started_{false};
@@ -336,9 +301,6 @@ class Vehicle {
   std::int64_t start_ns_{0};
   std::uint64_t rx_bytes_{0};
   std::uint64_t tx_bytes_{0};
-  std::uint64_t mocap_seq_{0};
-  std::uint64_t mocap_sent_{0};
-  std::uint64_t mocap_errors_{0};
 };
 
 }  // namespace
@@ -366,6 +328,9 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
   app.add_option("--duration", duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet", quiet, "no progress lines");
+  bool stand = false;
+  app.add_flag("--stand", stand, "hold the vehicle on a load cell (too heavy to lift: weight 90 % of the rotors' "
+                                 "maximum thrust), for the latency stand through this path");
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
     app.parse(reversed);
@@ -384,6 +349,7 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
   }
   if (baud > 0) cfg->baud = baud;
   if (mocap_port >= 0) cfg->mocap_port = mocap_port;
+  if (stand) cfg->sim.disturbance.added_mass = 0.9 * cfg->model.collectiveThrustMax() / kGravity - cfg->model.mass;
 
   installStopHandlers();
   hardware::PtyPair pair;

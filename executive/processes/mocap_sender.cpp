@@ -50,6 +50,7 @@ void MocapSender::send(const Pose& pose, const QuadState& x) {
   p.truth_q = {x.q.w(), x.q.x(), x.q.y(), x.q.z()};
   p.truth_v = {x.v.x(), x.v.y(), x.v.z()};
   p.truth_w = {x.w.x(), x.w.y(), x.w.z()};
+  p.truth_f = {x.f(0), x.f(1), x.f(2), x.f(3)};
   p.sent_ns = monotonicNs();
   std::array<std::uint8_t, bridges::kMocapPacketSize> bytes{};
   if (!bridges::encode_mocap_packet(p, bytes)) {

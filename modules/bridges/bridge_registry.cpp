@@ -52,7 +52,10 @@ std::unique_ptr<Bridge> makeOffboard(const ParamNode& node, const BridgeTargets&
     node.require(!node.has("link") && !node.has("link_loss_timeout_s"), node.has("link") ? "link" : "link_loss_timeout_s",
                  "no radio-link keys here: over a serial line the link is modelled by the vehicle process "
                  "(agi betaflight's input: {type: offboard, link: ...})");
-    return std::make_unique<OffboardSerialBridge>(*targets.byte_sink, modelOf(node, targets).mass);
+    const double period = node.get<double>("period", 0.01);
+    node.require(std::isfinite(period) && period >= 0.004 && period <= 0.1, "period",
+                 "a period in [0.004, 0.1] s (a 43-byte packet takes 3.7 ms at 115200 baud)");
+    return std::make_unique<OffboardSerialBridge>(*targets.byte_sink, modelOf(node, targets).mass, period);
   }
   if (targets.simulator == nullptr) {
     node.fail("type", "a simulated vehicle or a serial line (a vehicle: section) for the offboard bridge");

@@ -22,8 +22,9 @@ constexpr std::size_t kOffTruthQ = 116;
 constexpr std::size_t kOffTruthV = 148;
 constexpr std::size_t kOffTruthW = 172;
 constexpr std::size_t kOffTruthT = 196;
-constexpr std::size_t kOffFlags = 204;
-constexpr std::size_t kOffCrc = 205;
+constexpr std::size_t kOffTruthF = 204;
+constexpr std::size_t kOffFlags = 236;
+constexpr std::size_t kOffCrc = 237;
 static_assert(kOffCrc + 2 == kMocapPacketSize);
 
 void put_f64(std::span<std::uint8_t> out, std::size_t at, double v) noexcept {
@@ -80,6 +81,7 @@ bool encode_mocap_packet(const MocapPacket& packet, std::span<std::uint8_t> out)
   put_array(out, kOffTruthV, packet.truth_v);
   put_array(out, kOffTruthW, packet.truth_w);
   put_f64(out, kOffTruthT, packet.truth_t);
+  put_array(out, kOffTruthF, packet.truth_f);
   bio::put_u8(out, kOffFlags, packet.flags);
   const std::uint16_t crc = agi::firmware::protocol::crc16_arc(out.first(kOffCrc));
   bio::put_u16(out, kOffCrc, crc);
@@ -120,6 +122,7 @@ MocapDecodeStatus decode_mocap_packet(std::span<const std::uint8_t> in, MocapPac
   get_array(in, kOffTruthV, p.truth_v);
   get_array(in, kOffTruthW, p.truth_w);
   p.truth_t = get_f64(in, kOffTruthT);
+  get_array(in, kOffTruthF, p.truth_f);
   p.flags = bio::get_u8(in, kOffFlags);
   out = p;
   return MocapDecodeStatus::kOk;

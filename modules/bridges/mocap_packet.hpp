@@ -5,7 +5,7 @@
 // latency) and, for judging the flight, the simulator's truth. Pure encode/decode, little-endian, explicit byte
 // writes (firmware/protocol/byte_io.hpp), so the layout depends on neither the compiler nor the CPU.
 //
-// Layout (offset: field), 207 bytes:
+// Layout (offset: field), 239 bytes:
 //     0: "AGIMOCAP" (8 ASCII bytes)       8: u32 version = 2        12: u64 sequence
 //    20: f64 t_vehicle [s]  (the vehicle's simulated time at which the pose was measured)
 //    28: i64 sent_ns [ns]   (CLOCK_MONOTONIC of the sender when the datagram left)
@@ -13,7 +13,9 @@
 //    92: f64 truth p[3] [m]                        116: f64 truth q (w, x, y, z)
 //   148: f64 truth v[3] [m/s], world frame          172: f64 truth w[3] [rad/s], body frame
 //   196: f64 truth_t [s]   (the vehicle's simulated time of the truth: when the datagram was sent)
-//   204: u8 flags (bit 0: measured pose valid)     205: u16 CRC-16/ARC over bytes 0..204, little-endian
+//   204: f64 truth f[4] [N] (the rotor thrusts at truth_t, the quadrotor file's rotor order: what a load cell
+//        would read; the host identifies the command-to-thrust latency of its path from them)
+//   236: u8 flags (bit 0: measured pose valid)     237: u16 CRC-16/ARC over bytes 0..236, little-endian
 //
 // The truth is the state at the moment of sending, not at the pose's measurement time: the host judges its
 // estimate at its tick, which is close to the sending moment; a truth the mocap latency old would have to be
@@ -29,7 +31,7 @@
 
 namespace agi::bridges {
 
-inline constexpr std::size_t kMocapPacketSize = 207;
+inline constexpr std::size_t kMocapPacketSize = 239;
 inline constexpr std::uint32_t kMocapPacketVersion = 2;
 inline constexpr std::array<char, 8> kMocapPacketMagic{'A', 'G', 'I', 'M', 'O', 'C', 'A', 'P'};
 inline constexpr std::uint8_t kMocapFlagMeasuredValid = 0x01;
@@ -46,6 +48,7 @@ struct MocapPacket {
   std::array<double, 3> truth_v{};
   std::array<double, 3> truth_w{};
   double truth_t = 0.0;       // [s] the vehicle's time of truth_* (when the datagram was sent)
+  std::array<double, 4> truth_f{};  // [N] rotor thrusts at truth_t
   std::uint8_t flags = 0;
 
   [[nodiscard]] bool measured_valid() const noexcept { return (flags & kMocapFlagMeasuredValid) != 0; }

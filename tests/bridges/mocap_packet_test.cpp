@@ -26,6 +26,7 @@ MocapPacket sample() {
   p.truth_v = {0.1, 0.2, -0.3};
   p.truth_w = {-1.0, 2.0, 3.0};
   p.truth_t = 12.350;
+  p.truth_f = {1.5, 2.5, 3.5, 4.5};
   p.flags = kMocapFlagMeasuredValid;
   return p;
 }
@@ -59,10 +60,12 @@ TEST(MocapPacket, FieldsSitAtTheDocumentedLittleEndianOffsets) {
   EXPECT_EQ(std::bit_cast<double>(le_u64(b, 148 + 16)), -0.3);  // truth v z
   EXPECT_EQ(std::bit_cast<double>(le_u64(b, 172 + 8)), 2.0);    // truth w y
   EXPECT_EQ(std::bit_cast<double>(le_u64(b, 196)), 12.350);    // truth_t
-  EXPECT_EQ(b[204], kMocapFlagMeasuredValid);
-  const std::uint16_t crc = agi::firmware::protocol::crc16_arc(std::span<const std::uint8_t>(b.data(), 205));
-  EXPECT_EQ(b[205], crc & 0xFF);
-  EXPECT_EQ(b[206], crc >> 8);
+  EXPECT_EQ(std::bit_cast<double>(le_u64(b, 204)), 1.5);       // truth f[0]
+  EXPECT_EQ(std::bit_cast<double>(le_u64(b, 228)), 4.5);       // truth f[3]
+  EXPECT_EQ(b[236], kMocapFlagMeasuredValid);
+  const std::uint16_t crc = agi::firmware::protocol::crc16_arc(std::span<const std::uint8_t>(b.data(), 237));
+  EXPECT_EQ(b[237], crc & 0xFF);
+  EXPECT_EQ(b[238], crc >> 8);
 }
 
 TEST(MocapPacket, RoundTripGivesBackEveryField) {
@@ -81,6 +84,7 @@ TEST(MocapPacket, RoundTripGivesBackEveryField) {
   EXPECT_EQ(out.truth_v, in.truth_v);
   EXPECT_EQ(out.truth_w, in.truth_w);
   EXPECT_EQ(out.truth_t, in.truth_t);
+  EXPECT_EQ(out.truth_f, in.truth_f);
   EXPECT_TRUE(out.measured_valid());
 }
 
@@ -109,7 +113,7 @@ TEST(MocapPacket, BadMagicVersionAndCrcAreEachReported) {
   b[100] ^= 0x10U;
   EXPECT_EQ(decode_mocap_packet(b, out), MocapDecodeStatus::kBadCrc);
   b = good;
-  b[206] ^= 0x01U;
+  b[238] ^= 0x01U;
   EXPECT_EQ(decode_mocap_packet(b, out), MocapDecodeStatus::kBadCrc);
 }
 
