@@ -20,6 +20,10 @@ std::string makeRaw(int fd, int stop_bits) {
   if (tcgetattr(fd, &t) != 0) return errnoText("tcgetattr");
   cfmakeraw(&t);
   t.c_cflag |= CLOCAL | CREAD;
+  // No flow control of either kind: the flight controller's UART has no RTS/CTS wired, and XON/XOFF bytes are
+  // payload in COBS frames (cfmakeraw clears IXON only).
+  t.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS);
+  t.c_iflag &= ~static_cast<tcflag_t>(IXON | IXOFF | IXANY);
   if (stop_bits == 2) {
     t.c_cflag |= CSTOPB;
   } else {

@@ -4,7 +4,7 @@
 // it were /dev/ttyUSB0).
 //
 // Raw mode: no line discipline (cfmakeraw: 8 data bits, no parity, no echo, no CR/LF translation, no signals),
-// CLOCAL | CREAD, 2 stop bits when asked (the link's 8N2: 11 bit times a byte with the start bit), VMIN = 0,
+// no flow control (neither RTS/CTS nor XON/XOFF), CLOCAL | CREAD, 2 stop bits when asked (the link's 8N2: 11 bit times a byte with the start bit), VMIN = 0,
 // VTIME = 0, and O_NONBLOCK: read() returns what is there (or EAGAIN), write() what fits. Standard rates go
 // through cfsetspeed; any other rate (1000000 included where B1000000 is missing, 2000000, ...) through termios2
 // with BOTHER (Linux), in its own translation unit because <asm/termbits.h> clashes with <termios.h>.

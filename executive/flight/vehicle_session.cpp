@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "executive/links/serial_port.hpp"
+#include "hardware/serial_port.hpp"
 #include "modules/core/math.hpp"
 
 namespace agi {
@@ -62,7 +62,7 @@ VehicleParams VehicleParams::fromParams(const ParamNode& node) {
   node.require(owner == "vehicle" || owner == "host", "pty_owner", "vehicle or host");
   p.pty_by_host = owner == "host";
   p.baud = node.get<int>("baud", p.baud);
-  node.require(links::supportedBaud(p.baud), "baud", "a termios rate (e.g. 460800, 500000, 921600, 1000000, 2000000)");
+  node.require(p.baud > 0, "baud", "a rate > 0 [bit/s] (standard or not: hardware/serial_port sets any through termios2)");
   p.link_timeout = node.get<double>("link_timeout", p.link_timeout);
   node.require(p.link_timeout >= 0.005 && p.link_timeout <= 5.0, "link_timeout", "a time in [0.005, 5] s");
   p.mocap_port = node.get<int>("mocap_port", p.mocap_port);
@@ -116,8 +116,8 @@ void VehicleSession::start(const std::string& log_dir, const QuadState& start_st
   std::string error;
   if (!mocap_->open(static_cast<std::uint16_t>(params_.mocap_port), &error)) throw std::runtime_error("vehicle: " + error);
   if (params_.pty_by_host) {
-    links::PtyPair pair;
-    if (!links::openPtyPair(&pair, &error)) throw std::runtime_error("vehicle: " + error);
+    const hardware::PtyPair pair = hardware::openPtyPair();
+    if (!pair.ok()) throw std::runtime_error("vehicle: pty: " + pair.error);
     host_master_ = pair.master;
     host_slave_ = pair.slave;  // kept open until the vehicle has opened it (no hang-up before)
     pty_path_ = pair.slave_path;

@@ -4,5 +4,5 @@
 # receiver of a vehicle process.
 add_library(agi_links STATIC betaflight_sitl.cpp betaflight_sitl_loop.cpp sbus_port.cpp)
 target_link_libraries(agi_links PUBLIC agi_bridges agi_sim agi_core agi_rt_tools agi_options Threads::Threads)
-add_library(agi_links_serial STATIC serial_port.cpp serial_link.cpp mocap_receiver.cpp)
-target_link_libraries(agi_links_serial PUBLIC agi_loop agi_bridges agi_mocap_packet)
+add_library(agi_links_serial STATIC serial_link.cpp mocap_receiver.cpp)
+target_link_libraries(agi_links_serial PUBLIC agi_loop agi_bridges agi_mocap_packet agi_hardware)

@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <chrono>
 
-#include "executive/links/serial_port.hpp"
+#include "hardware/serial_port.hpp"
 #include "modules/bridges/serial_bridge.hpp"
 
 namespace agi::links {
@@ -19,9 +19,12 @@ SerialLink::SerialLink(SerialLinkParams params)
 SerialLink::~SerialLink() { close(); }
 
 bool SerialLink::open(std::string* error) {
-  const int fd = openRawSerial(params_.port, params_.baud, error);
-  if (fd < 0) return false;
-  adopt(fd);
+  const hardware::PortResult port = hardware::openSerialPort(params_.port, params_.baud, 2);  // the link's 8N2
+  if (!port.ok()) {
+    *error = port.error;
+    return false;
+  }
+  adopt(port.fd);
   return true;
 }
 

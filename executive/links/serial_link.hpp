@@ -56,7 +56,7 @@ class SerialLink final : public ByteSink {
   SerialLink(const SerialLink&) = delete;
   SerialLink& operator=(const SerialLink&) = delete;
 
-  /// Opens the port (openRawSerial) and starts the threads. False with `error` (names the port).
+  /// Opens the port (hardware::openSerialPort, raw 8N2 at params.baud) and starts the threads. False with `error` (names the port).
   bool open(std::string* error);
   /// Takes an fd opened elsewhere (raw, non-blocking; the link closes it) and starts the threads.
   void adopt(int fd);

@@ -11,7 +11,7 @@
 #include <chrono>
 #include <thread>
 
-#include "executive/links/serial_port.hpp"
+#include "hardware/serial_port.hpp"
 #include "fake_firmware.hpp"
 
 namespace agi {
@@ -21,8 +21,9 @@ using namespace std::chrono_literals;
 
 struct SerialLink : ::testing::Test {
   void SetUp() override {
+    pty = hardware::openPtyPair();
+    ASSERT_TRUE(pty.ok()) << pty.error;
     std::string error;
-    ASSERT_TRUE(links::openPtyPair(&pty, &error)) << error;
     links::SerialLinkParams p;
     p.port = pty.slave_path;
     link = std::make_unique<links::SerialLink>(p);
@@ -50,7 +51,7 @@ struct SerialLink : ::testing::Test {
       std::this_thread::sleep_until(next);
     }
   }
-  links::PtyPair pty;
+  hardware::PtyPair pty;
   std::unique_ptr<links::SerialLink> link;
   std::unique_ptr<test::FakeFirmware> firmware;
   SerialVehicleStatus status;
@@ -137,9 +138,12 @@ TEST_F(SerialLink, ACutLinkCarriesNothingEitherWay) {
   EXPECT_LE(firmware->frames_in.load(), in_before + 1);
 }
 
-TEST(SerialPort, UnknownPortIsAnErrorNamingThePath) {
+TEST(SerialLinkOpen, AnUnknownPortIsAnErrorNamingThePath) {
+  links::SerialLinkParams p;
+  p.port = "/nonexistent/ttyAGI0";
+  links::SerialLink link(p);
   std::string error;
-  EXPECT_LT(links::openRawSerial("/nonexistent/ttyAGI0", 1000000, &error), 0);
+  EXPECT_FALSE(link.open(&error));
   EXPECT_NE(error.find("/nonexistent/ttyAGI0"), std::string::npos) << error;
 }
 

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "executive/links/serial_port.hpp"
+#include "hardware/serial_port.hpp"
 #include "fake_firmware.hpp"
 #include "modules/core/math.hpp"
 
@@ -49,9 +49,9 @@ double median(std::vector<double> v) {
 }
 
 TEST(SerialLinkLoss, FeedbackAndPosesAreStampedAndTheLossIsDetectedAfterTheTimeout) {
-  links::PtyPair pty;
+  hardware::PtyPair pty = hardware::openPtyPair();
+  ASSERT_TRUE(pty.ok()) << pty.error;
   std::string error;
-  ASSERT_TRUE(links::openPtyPair(&pty, &error)) << error;
   links::SerialLinkParams lp;
   lp.port = pty.slave_path;
   links::SerialLink link(lp);

@@ -3,6 +3,9 @@ agi_add_test(NAME hardware_test
              SOURCES platform_test.cpp identify_test.cpp serial_check_test.cpp command_test.cpp
              LIBS agi_hardware_tools hardware_commands)
 
+# The serial ports of the vehicle link (agi_hardware) on pseudo-terminal pairs.
+agi_add_test(NAME hardware_serial_port_test SOURCES serial_port_test.cpp LIBS agi_hardware)
+
 # The commands as a user runs them.
 add_test(NAME HardwareBudget.AgiPrintsTheKingfisherBudget
          COMMAND agi hardware budget hardware/platforms/kingfisher.yaml WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
