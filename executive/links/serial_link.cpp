@@ -8,6 +8,7 @@
 
 #include "hardware/serial_port.hpp"
 #include "modules/bridges/serial_bridge.hpp"
+#include "rt_tools/trace/tracer.hpp"
 
 namespace agi::links {
 
@@ -44,17 +45,27 @@ void SerialLink::close() {
   fd_ = -1;
 }
 
-bool SerialLink::write(std::span<const std::uint8_t> frame) noexcept {
+bool SerialLink::write(std::span<const std::uint8_t> frame, std::uint64_t command_id) noexcept {
   if (frame.size() > proto::kMaxFrameSize) return false;
   TxFrame f;
   f.size = static_cast<std::uint16_t>(frame.size());
+  f.command_id = command_id;
   for (std::size_t i = 0; i < frame.size(); ++i) f.bytes[i] = frame[i];
-  return tx_.tryPush(f);  // full: counted by the ring
+  if (!tx_.tryPush(f)) return false;  // full: counted by the ring
+  if (command_id != 0) trace::point(trace::Event::kFrameQueued, command_id, 0, f.size);
+  return true;
 }
 
 void SerialLink::writerLoop() {
   TxFrame f;
+  bool traced = false;
   while (!stop_.load(std::memory_order_acquire)) {
+    if (!traced && trace::Tracer::instance().enabled()) {
+      // A ring of its own (allocates: this thread is not the tick's); 16 Ki records are 30 s of 500 Hz commands
+      // between two drains, which come every few ms.
+      trace::Tracer::instance().attachThisThread("serial_writer", std::size_t{1} << 14);
+      traced = true;
+    }
     if (!tx_.tryPop(&f)) {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
       continue;
@@ -76,6 +87,7 @@ void SerialLink::writerLoop() {
       ::poll(&p, 1, 5);
     }
     if (done == f.size) {
+      if (f.command_id != 0) trace::point(trace::Event::kFrameWritten, f.command_id, 0, f.size);
       tx_frames_.fetch_add(1, std::memory_order_relaxed);
       tx_bytes_.fetch_add(done, std::memory_order_relaxed);
     }

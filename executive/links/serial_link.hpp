@@ -10,6 +10,11 @@
 // cut() stops both threads' traffic at once (a host-side link cut for tests and link-loss flights); the fd stays
 // open until close().
 //
+// Trace (rt_tools/trace): a command's frame is `frame_queued` when the tick's write() took it and `frame_written`
+// when the writer thread's write() took its last byte (id: the command's; `agi trace report`: stage serial_tx).
+// The writer thread attaches to the tracer the first time it finds it enabled (off the tick, so the link may be
+// opened before the trace starts); frames of no command (time sync) are not traced.
+//
 // Counters (atomics, any thread): bytes and frames each way, frames refused because the ring was full (tx) or
 // feedback dropped because the tick did not drain (rx), corrupt frames and garbage bytes (the decoder's).
 #include <atomic>
@@ -48,6 +53,7 @@ class SerialLink final : public ByteSink {
   /// One frame on the wire (the largest the protocol writes).
   struct TxFrame {
     std::uint16_t size{0};
+    std::uint64_t command_id{0};  ///< for the trace; 0: no command
     std::array<std::uint8_t, firmware::protocol::kMaxFrameSize> bytes{};
   };
 
@@ -68,7 +74,7 @@ class SerialLink final : public ByteSink {
   bool isCut() const { return cut_.load(std::memory_order_acquire); }
 
   /// ByteSink, the tick's thread: queues the frame for the writer. False (counted) when the ring is full.
-  bool write(std::span<const std::uint8_t> frame) noexcept override;
+  bool write(std::span<const std::uint8_t> frame, std::uint64_t command_id) noexcept override;
   /// The tick's thread: pops every feedback received so far into f(const SerialFeedback&); returns how many.
   template <class F>
   std::size_t drain(F&& f) noexcept {

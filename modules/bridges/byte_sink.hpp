@@ -11,7 +11,9 @@ class ByteSink {
  public:
   virtual ~ByteSink() = default;
   /// Queues one whole frame for the wire. False when it does not fit (the frame is dropped, not split).
-  virtual bool write(std::span<const std::uint8_t> frame) noexcept = 0;
+  /// command_id: the Command::id the frame carries (the trace's command id, rt_tools/trace/trace_event.hpp), so
+  /// that a traced link can stamp the frame's way to the wire; 0 for a frame of no command (time sync).
+  virtual bool write(std::span<const std::uint8_t> frame, std::uint64_t command_id) noexcept = 0;
 };
 
 }  // namespace agi

@@ -20,9 +20,9 @@ betaflight::RcPacket rcPacketFromSbus(const sbus::Frame& frame, double t) {
 SbusBridge::SbusBridge(ByteSink& sink, const QuadrotorModel& model, const sbus::ChannelMapParams& params)
     : sink_(sink), map_(model, params) {}
 
-Status SbusBridge::write() {
+Status SbusBridge::write(std::uint64_t command_id) {
   if (sbus::encode(frame_, bytes_) != Status::kOk) return Status::kInvalidInput;
-  if (!sink_.write(bytes_)) {
+  if (!sink_.write(bytes_, command_id)) {
     ++refused_;
     return Status::kNotReady;
   }
@@ -34,13 +34,13 @@ Status SbusBridge::send(const Command& command) noexcept {
   const bool armed = command.mode == CommandMode::kCollectiveThrustBodyRates;
   const Status s = map_.channels(command, armed, &frame_);
   if (s != Status::kOk) return s;
-  return write();
+  return write(command.id);
 }
 
 Status SbusBridge::sendFailsafe(double t) noexcept {
   const Status s = map_.channels(Command::off(t), false, &frame_);
   if (s != Status::kOk) return s;
-  return write();
+  return write(0);
 }
 
 }  // namespace agi

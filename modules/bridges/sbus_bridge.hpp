@@ -52,7 +52,7 @@ class SbusBridge final : public Bridge {
   const sbus::ChannelMap& map() const { return map_; }
 
  private:
-  Status write();
+  Status write(std::uint64_t command_id);
 
   ByteSink& sink_;
   sbus::ChannelMap map_;

@@ -78,10 +78,10 @@ std::size_t SerialBridge::frame(const proto::Message& message, std::array<std::u
   return r.status == proto::ContainerStatus::kOk ? r.size : 0;
 }
 
-Status SerialBridge::emit(const proto::Message& message) {
+Status SerialBridge::emit(const proto::Message& message, std::uint64_t command_id) {
   const std::size_t n = frame(message, &buffer_);
   if (n == 0) return Status::kInvalidInput;
-  if (!sink_.write(std::span<const std::uint8_t>(buffer_.data(), n))) {
+  if (!sink_.write(std::span<const std::uint8_t>(buffer_.data(), n), command_id)) {
     // The writer is behind (or the other side stopped reading): counted; the next tick sends a newer command.
     // Not a pilot failsafe: a silent link is the link timeout's business.
     ++counters_.refused_by_sink;
@@ -97,7 +97,7 @@ void SerialBridge::maybeTimeSync(std::int64_t now_ns) {
   timesync_sent_ = true;
   last_timesync_ns_ = now_ns;
   const auto time_ns = static_cast<std::uint64_t>(now_ns);
-  if (usable(emit(proto::make_timesync_message(time_ns, proto::make_timesync_request(now_ns))))) {
+  if (usable(emit(proto::make_timesync_message(time_ns, proto::make_timesync_request(now_ns)), 0))) {
     ++counters_.timesync_requests;
   }
 }
@@ -113,24 +113,24 @@ Status SerialBridge::send(const Command& command) noexcept {
   Status s = Status::kOk;
   if (off) {
     arming_ = SerialArming::kOff;
-    s = emit(proto::make_off_message(time_ns));
+    s = emit(proto::make_off_message(time_ns), command.id);
     if (usable(s)) ++counters_.off;
   } else if (arming_ == SerialArming::kEmergency) {
     // Latched until the pilot sends OFF: keep telling the FC.
-    s = emit(proto::make_opaque_message(proto::Mode::kEmergency, time_ns, {}));
+    s = emit(proto::make_opaque_message(proto::Mode::kEmergency, time_ns, {}), command.id);
     if (usable(s)) ++counters_.emergency;
   } else if (!fc_armed) {
     // Checked before encoding, so a command the kind cannot carry is refused either way.
     proto::Message m;
     if (const Status e = encodeCommand(command, params_.command, time_ns, &m); !usable(e)) return e;
     arming_ = SerialArming::kArming;
-    s = emit(proto::make_opaque_message(proto::Mode::kArm, time_ns, {}));
+    s = emit(proto::make_opaque_message(proto::Mode::kArm, time_ns, {}), command.id);
     if (usable(s)) ++counters_.arm;
   } else {
     proto::Message m;
     if (const Status e = encodeCommand(command, params_.command, time_ns, &m); !usable(e)) return e;
     arming_ = SerialArming::kArmed;
-    s = emit(m);
+    s = emit(m, command.id);
     if (usable(s)) ++counters_.commands;
   }
   maybeTimeSync(now_ns);
@@ -140,7 +140,7 @@ Status SerialBridge::send(const Command& command) noexcept {
 Status SerialBridge::sendFailsafe(double /*t*/) noexcept {
   const std::int64_t now_ns = clock_();
   arming_ = SerialArming::kEmergency;
-  const Status s = emit(proto::make_opaque_message(proto::Mode::kEmergency, static_cast<std::uint64_t>(now_ns), {}));
+  const Status s = emit(proto::make_opaque_message(proto::Mode::kEmergency, static_cast<std::uint64_t>(now_ns), {}), 0);
   if (usable(s)) ++counters_.emergency;
   maybeTimeSync(now_ns);
   return s;

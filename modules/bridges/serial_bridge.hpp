@@ -80,7 +80,7 @@ class SerialBridge final : public Bridge {
                            std::array<std::uint8_t, firmware::protocol::kMaxFrameSize>* out);
 
  private:
-  Status emit(const firmware::protocol::Message& message);
+  Status emit(const firmware::protocol::Message& message, std::uint64_t command_id);
   void maybeTimeSync(std::int64_t now_ns);
 
   SerialBridgeParams params_;

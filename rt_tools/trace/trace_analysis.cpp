@@ -154,6 +154,24 @@ TraceAnalysis analyzeTrace(const TraceData& trace) {
           }
           break;
         }
+        case Event::kFrameQueued: {
+          CommandChain& c = chain(r.id);
+          if (!c.has_queued) {
+            c.has_queued = true;
+            c.t_queued = r.t_ns;
+          }
+          break;
+        }
+        case Event::kFrameWritten: {
+          // Another thread's record: it may be read before or after the queueing one (rings are drained in
+          // turn), so both are kept by id and paired after the walk.
+          CommandChain& c = chain(r.id);
+          if (!c.has_written) {
+            c.has_written = true;
+            c.t_written = r.t_ns;
+          }
+          break;
+        }
         case Event::kLlcReceive: {
           CommandChain& c = chain(r.id);
           if (!c.has_llc) {
@@ -248,7 +266,7 @@ TraceAnalysis analyzeTrace(const TraceData& trace) {
   }
   std::sort(a.chains.begin(), a.chains.end(),
             [](const CommandChain& x, const CommandChain& y) { return x.id < y.id; });
-  std::vector<std::int64_t> est_cmd, cmd_send, send_llc, llc_motor, cmd_thrust;
+  std::vector<std::int64_t> est_cmd, cmd_send, serial_tx, send_llc, llc_motor, cmd_thrust;
   for (const CommandChain& c : a.chains) {
     if (c.has_command) ++a.commands;
     if (c.has_send) ++a.commands_sent;
@@ -256,12 +274,14 @@ TraceAnalysis analyzeTrace(const TraceData& trace) {
     const bool has_command_time = c.has_send || c.has_tick;
     if (c.has_estimate && c.has_command) est_cmd.push_back(c.t_command - c.t_estimate_end);
     if (c.has_command && c.has_send) cmd_send.push_back(c.t_send - c.t_command);
+    if (c.has_queued && c.has_written) serial_tx.push_back(c.t_written - c.t_queued);
     if (has_command_time && c.has_llc) send_llc.push_back(c.sim_llc - c.sim_send);
     if (c.has_llc && c.has_motor) llc_motor.push_back(c.sim_motor - c.sim_llc);
     if (has_command_time && c.has_thrust) cmd_thrust.push_back(c.sim_thrust - c.sim_send);
   }
   a.chain.push_back({"estimate_to_command", "wall", statsOf(est_cmd)});
   a.chain.push_back({"command_to_bridge_send", "wall", statsOf(cmd_send)});
+  a.chain.push_back({"serial_tx", "wall", statsOf(serial_tx)});
   a.chain.push_back({"send_to_llc", "sim", statsOf(send_llc)});
   a.chain.push_back({"llc_to_motor", "sim", statsOf(llc_motor)});
   a.chain.push_back({"command_to_thrust", "sim", statsOf(cmd_thrust)});
@@ -319,6 +339,7 @@ std::string statsRow(const char* fmt_label, const std::string& label, const std:
 std::string humanChainName(const std::string& n) {
   if (n == "estimate_to_command") return "estimate to command";
   if (n == "command_to_bridge_send") return "command to bridge send";
+  if (n == "serial_tx") return "serial tx (queued->wire)";
   if (n == "send_to_llc") return "send to low-level ctrl";
   if (n == "llc_to_motor") return "low-level to motors";
   if (n == "command_to_thrust") return "command to thrust";

@@ -11,12 +11,15 @@
 // The command chain, per command id c (trace_event.hpp: the executive's tick index + 1):
 //   estimate_end(c) --wall--> command(c) --wall--> bridge_send(c) --sim--> llc_receive(c) --sim--> motor_command(c)
 //                                                        \-------------------sim----------------> thrust_reached(c)
+//   over a byte-stream link (the serial bridge): frame_queued(c) --wall--> frame_written(c)
 // command(c) is inner_end(c), or outer_end(c) for a pipeline without inner controller. Compute stages are measured
 // on the wall clock; the simulated part on sim_ns, because in lockstep simulation the simulated link and motors
 // take no wall time at all: only sim_ns says how long they took. The command's simulated time is bridge_send's
 // sim_ns (else the tick's, tick_begin's sim_ns).
 //   estimate to command     t(command) - t(estimate_end)                      [wall]
 //   command to bridge send  t(bridge_send) - t(command)                       [wall]
+//   serial_tx               t(frame_written) - t(frame_queued)                [wall] the frame's wait for the
+//                           link's writer thread and its write(): the serial transfer on the host's side
 //   send to low-level       sim(llc_receive) - sim(bridge_send)               [sim]
 //   low-level to motors     sim(motor_command) - sim(llc_receive)             [sim]
 //   command to thrust       sim(thrust_reached) - sim(bridge_send)            [sim]
@@ -46,11 +49,14 @@ struct CommandChain {
   std::int64_t tick_sim_ns{0};
   bool has_tick{false}, has_estimate{false}, has_command{false}, has_send{false};
   bool has_llc{false}, has_motor{false}, has_thrust{false};
+  bool has_queued{false}, has_written{false};  ///< frame_queued, frame_written (a byte-stream link)
   std::int64_t t_estimate_end{0};
   std::int64_t t_command{0};       ///< end of the command stage (inner, else outer)
   std::int64_t t_command_begin{0}; ///< its begin (exports bind flows inside the stage)
   std::uint16_t command_thread{0}; ///< the thread that ran the command stage
   std::int64_t t_send{0};
+  std::int64_t t_queued{0};        ///< the first frame of the command the link took
+  std::int64_t t_written{0};       ///< that frame on the wire (written after it was queued)
   std::int64_t sim_send{0};        ///< the command's simulated time
   std::int64_t sim_llc{0};
   std::int64_t sim_motor{0};
@@ -74,7 +80,9 @@ struct TraceAnalysis {
   std::string nominal_period_source;      ///< "metadata period_ns", "median simulated period" or "none"
   bool realtime_known{false};
   bool realtime{false};                   ///< metadata realtime
-  std::vector<NamedStats> chain;          ///< the five command-chain distributions above, in that order
+  std::vector<NamedStats> chain;          ///< the six command-chain distributions above, in the order
+                                          ///< estimate_to_command, command_to_bridge_send, serial_tx,
+                                          ///< send_to_llc, llc_to_motor, command_to_thrust
   std::vector<NamedStats> sample_age;     ///< per sample kind seen ("imu", ..., "ipc"), then "all"
   std::uint64_t ticks{0};
   std::uint64_t commands{0};              ///< ids with a command stage

@@ -65,7 +65,7 @@ bool writeCsvs(const TraceAnalysis& a, const std::string& dir, std::string& erro
   }
   std::ofstream f(dir + "/command_chain.csv");
   f << "id,tick_sim_ns,command_sim_ns,llc_sim_ns,motor_sim_ns,thrust_sim_ns,estimate_to_command_ns,"
-       "command_to_send_ns\n";
+       "command_to_send_ns,serial_tx_ns\n";
   const auto cell = [&f](bool has, std::int64_t v) {
     f << ',';
     if (has) f << v;
@@ -79,6 +79,7 @@ bool writeCsvs(const TraceAnalysis& a, const std::string& dir, std::string& erro
     cell(c.has_thrust, c.sim_thrust);
     cell(c.has_estimate && c.has_command, c.t_command - c.t_estimate_end);
     cell(c.has_command && c.has_send, c.t_send - c.t_command);
+    cell(c.has_queued && c.has_written, c.t_written - c.t_queued);
     f << '\n';
   }
   if (!f) {

@@ -5,8 +5,8 @@
 // from its arrival to the command it produced and on to the thrust that command caused:
 //   sensor sample   id = SampleId(kind, sequence): arrives in a tick (kSensorIn, kIpcIn), the tick's command is
 //                   the one it produced (the exporter links them by the tick they share)
-//   command         id = the executive's tick index + 1 (0: no command): kBridgeSend, kLlcReceive,
-//                   kMotorCommand and kThrustReached carry it
+//   command         id = the executive's tick index + 1 (0: no command): kBridgeSend, kFrameQueued,
+//                   kFrameWritten, kLlcReceive, kMotorCommand and kThrustReached carry it
 // Stage events come in begin/end pairs with the same id (the tick's command id).
 #include <cstdint>
 
@@ -38,6 +38,8 @@ enum class Event : std::uint16_t {
   kOverrun,         ///< id: tick; arg: periods skipped
   kGuardTrip,       ///< id: tick; arg: GuardTrip
   kPilotState,      ///< id: tick; arg: PilotState entered
+  kFrameQueued,     ///< id: command; arg: frame bytes. A byte-stream link took the command's frame (on the tick)
+  kFrameWritten,    ///< id: command; arg: frame bytes. The link's writer thread: write() took its last byte
   kCount
 };
 inline constexpr std::uint16_t kEventCount = static_cast<std::uint16_t>(Event::kCount);
@@ -48,7 +50,7 @@ inline constexpr const char* kEventNames[kEventCount] = {
     "sampler_begin", "sampler_end",  "outer_begin",    "outer_end",      "inner_begin",  "inner_end",
     "bridge_send",  "sensor_in",     "ipc_in",         "ipc_out",        "queue_push",   "queue_pop",
     "queue_drop",   "llc_receive",   "motor_command",  "thrust_reached", "overrun",      "guard_trip",
-    "pilot_state"};
+    "pilot_state",  "frame_queued",  "frame_written"};
 
 inline constexpr const char* toString(Event e) {
   return static_cast<std::uint16_t>(e) < kEventCount ? kEventNames[static_cast<std::uint16_t>(e)] : "unknown";

@@ -29,7 +29,7 @@ constexpr double kDegToRad = M_PI / 180.0;
 /// Keeps every frame written; refuses all when full.
 class RecordingSink final : public ByteSink {
  public:
-  bool write(std::span<const std::uint8_t> frame) noexcept override {
+  bool write(std::span<const std::uint8_t> frame, std::uint64_t /*command_id*/) noexcept override {
     if (refuse) return false;
     last.assign(frame.begin(), frame.end());
     ++frames;

@@ -19,7 +19,7 @@ std::int64_t fakeClock() noexcept { return g_now_ns; }
 struct RecordingSink final : ByteSink {
   std::vector<Bytes> frames;
   std::size_t capacity{1000};
-  bool write(std::span<const std::uint8_t> frame) noexcept override {
+  bool write(std::span<const std::uint8_t> frame, std::uint64_t /*command_id*/) noexcept override {
     if (frames.size() >= capacity) return false;
     frames.emplace_back(frame.begin(), frame.end());
     return true;

@@ -123,6 +123,23 @@ set_tests_properties(SerialFlight.HoverLinkCutIsDetectedAndTheFirmwareFailsSafe 
                      PASS_REGULAR_EXPRESSION "\"completed\": false.*\"link_lost\": true, \"link_lost_detected_t\": 4\\.[0-2]"
                      TIMEOUT 90 RUN_SERIAL TRUE)
 
+# A traced hover over the wire: the link's frame_queued / frame_written reach the trace, and `agi trace report`
+# shows the serial transfer as the chain's stage serial_tx. The flight need not complete for that (a traced
+# real-time flight on a loaded 2-core VM may lose its link in a stall); the report needs command frames only.
+add_test(NAME SerialFlight.HoverOverTheWireWritesATrace
+         COMMAND agi fly configs/hover_firmware_serial.yaml --trace --json --quiet --no-plot
+                 --out ${CMAKE_BINARY_DIR}/test_out/hover_firmware_serial_trace
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(SerialFlight.HoverOverTheWireWritesATrace PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"trace\": \"[^\"]*hover_firmware_serial_trace/flight.trace\""
+                     TIMEOUT 90 RUN_SERIAL TRUE FIXTURES_SETUP serial_trace)
+add_test(NAME SerialFlight.TraceReportShowsTheSerialTransferStage
+         COMMAND agi trace report ${CMAKE_BINARY_DIR}/test_out/hover_firmware_serial_trace/flight.trace --json --no-plot
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(SerialFlight.TraceReportShowsTheSerialTransferStage PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"serial_tx\":\\{\"count\":[1-9][0-9]*,\"min_us\":[0-9.]+,\"p50_us\":[0-9.]+,\"p99_us\":[0-9.]+,\"p999_us\":[0-9.]+,\"max_us\":[0-9.]+"
+                     TIMEOUT 60 FIXTURES_REQUIRED serial_trace)
+
 # `agi firmware --pty` as a child process, this test as the host on the pseudo-terminal and the mocap receiver.
 agi_add_test(NAME firmware_process_test SOURCES firmware_process_test.cpp
              LIBS agi_hardware agi_mocap_packet agi_firmware_protocol agi_rt_tools)

@@ -246,5 +246,39 @@ TEST(TraceAnalysis, OuterEndIsTheCommandWhenThereIsNoInnerController) {
   EXPECT_EQ(a.find("command_to_bridge_send")->stats.max_ns, 5);
 }
 
+// A serial link's frames: queued on the tick's thread, written by the link's writer thread (another ring, read
+// in another order); serial_tx pairs them by command id, in the text and the JSON. Frames of no command and a
+// frame never written are left out.
+TEST(TraceAnalysis, SerialTxIsFrameWrittenMinusFrameQueuedAcrossThreads) {
+  std::vector<Record> r;
+  std::vector<std::int64_t> truth;
+  for (std::uint64_t id = 1; id <= 200; ++id) {
+    const auto t = static_cast<std::int64_t>(id) * 2'000'000;
+    r.push_back(Record{t, 0, id, static_cast<std::uint16_t>(Event::kTickBegin), 0, 0});
+    r.push_back(Record{t + 500, 0, id, static_cast<std::uint16_t>(Event::kBridgeSend), 0, 1});
+    r.push_back(Record{t + 600, 0, id, static_cast<std::uint16_t>(Event::kFrameQueued), 0, 32});
+    r.push_back(Record{t + 900, 0, id, static_cast<std::uint16_t>(Event::kTickEnd), 0, 0});
+    if (id == 200) continue;  // still in the ring when the trace stopped
+    const std::int64_t tx = 40'000 + static_cast<std::int64_t>((id * 37) % 120) * 1'000;  // 40..159 us
+    truth.push_back(tx);
+    r.push_back(Record{t + 600 + tx, 0, id, static_cast<std::uint16_t>(Event::kFrameWritten), 1, 32});
+  }
+  r.push_back(Record{5, 0, 0, static_cast<std::uint16_t>(Event::kFrameWritten), 1, 24});  // time sync: no command
+  std::stable_sort(r.begin(), r.end(), [](const Record& a, const Record& b) { return a.thread > b.thread; });
+  const TraceData d = dataOf(r, 2);
+  const TraceAnalysis a = analyzeTrace(d);
+  const NamedStats* tx = a.find("serial_tx");
+  ASSERT_NE(tx, nullptr);
+  EXPECT_EQ(tx->clock, "wall");
+  EXPECT_EQ(tx->stats.count, 199u);
+  EXPECT_EQ(tx->stats.p50_ns, rank(truth, 1, 2));
+  EXPECT_EQ(tx->stats.p99_ns, rank(truth, 99, 100));
+  EXPECT_EQ(tx->stats.p999_ns, rank(truth, 999, 1000));
+  EXPECT_EQ(tx->stats.max_ns, 159'000);
+  EXPECT_NE(a.toText(d).find("serial tx (queued->wire)"), std::string::npos) << a.toText(d);
+  const std::string json = a.toJson(d);
+  EXPECT_NE(json.find("\"serial_tx\":{\"count\":199,"), std::string::npos) << json;
+}
+
 }  // namespace
 }  // namespace agi::trace

@@ -73,6 +73,7 @@ def main(out_dir):
     cmd_send = [float(r["command_to_send_ns"]) for r in chain if r["command_to_send_ns"]]
     send_llc = diffs("command_sim_ns", "llc_sim_ns")
     cmd_thrust = diffs("command_sim_ns", "thrust_sim_ns")
+    serial_tx = [float(r["serial_tx_ns"]) for r in chain if r.get("serial_tx_ns")]
 
     fig, axes = plt.subplots(2, 5, figsize=(20, 7.5))
     for ax, name in zip(axes[0], STAGES[:5]):
@@ -80,7 +81,10 @@ def main(out_dir):
     histogram(axes[1][0], stages.get("inner", []), "inner (wall)", "us", 1e3)
     histogram(axes[1][1], est_cmd, "estimate to command (wall)", "us", 1e3)
     histogram(axes[1][2], cmd_send, "command to bridge send (wall)", "us", 1e3)
-    histogram(axes[1][3], send_llc, "send to low-level controller (sim)", "ms", 1e6)
+    if serial_tx and not send_llc:  # a vehicle elsewhere: no simulated link, the serial transfer instead
+        histogram(axes[1][3], serial_tx, "serial tx: queued to written (wall)", "us", 1e3)
+    else:
+        histogram(axes[1][3], send_llc, "send to low-level controller (sim)", "ms", 1e6)
     histogram(axes[1][4], cmd_thrust, "command to thrust (sim)", "ms", 1e6)
     fig.suptitle("stage and command-chain latencies", fontsize=11)
     fig.tight_layout()

@@ -507,7 +507,7 @@ TEST_F(BetaflightSitlFlight, FirmwareAttitudeMatchesAHeldTilt) {
 class SbusToSitl final : public ByteSink {
  public:
   explicit SbusToSitl(BetaflightSitlLoop& loop) : loop_(loop) {}
-  bool write(std::span<const std::uint8_t> frame) noexcept override {
+  bool write(std::span<const std::uint8_t> frame, std::uint64_t /*command_id*/) noexcept override {
     sbus::Frame f;
     if (sbus::decode(frame, &f) != sbus::DecodeStatus::kOk) {
       ++bad;
