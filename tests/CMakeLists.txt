@@ -14,7 +14,7 @@ function(agi_add_test)
 endfunction()
 
 add_subdirectory(support)
-foreach(part architecture install core references samplers estimators controllers guards sim bridges perception ipc executive rt_tools hardware)
+foreach(part architecture install firmware core references samplers estimators controllers guards sim bridges perception ipc executive rt_tools hardware)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
