@@ -15,3 +15,6 @@ link: {baud: 1000000}
 mocap: {port: 45454}
 start: {position: [0.0, 0.0, 0.0], yaw: 0.0}     # below the hover point
 progress_period: 0
+# The period loop under SCHED_FIFO when allowed (as a flight controller has its core to itself), below the host's
+# tick (executive.rt.priority 80), so that a shared machine's time-shared load cannot stall the vehicle.
+fifo_priority: 70

@@ -9,7 +9,7 @@ target_link_libraries(agi_processes PUBLIC agi_ipc_links agi_ipc agi_estimators 
 
 # `agi firmware`: the simulated vehicle behind a serial line (own library: it needs no iceoryx).
 add_library(agi_firmware_process STATIC firmware_process.cpp)
-target_link_libraries(agi_firmware_process PUBLIC agi_sim agi_hardware agi_mocap_packet agi_process_signals
+target_link_libraries(agi_firmware_process PUBLIC agi_sim agi_hardware agi_mocap_packet agi_process_signals agi_rt_tools
                                            PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
 # GCC 12 with sanitizer instrumentation reports std::variant's inactive members as maybe-uninitialized when
 # estimator_process.cpp sorts its vector of timed inputs (a false positive: only the active member is read); the

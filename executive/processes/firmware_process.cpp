@@ -28,6 +28,7 @@
 #include "modules/sim/firmware_low_level_controller.hpp"
 #include "modules/sim/sensors/sensor_suite.hpp"
 #include "modules/sim/simulator.hpp"
+#include "rt_tools/thread_setup.hpp"
 
 namespace agi {
 namespace {
@@ -63,6 +64,7 @@ struct VehicleConfig {
   Vector3 start_position{Vector3::Zero()};
   double start_yaw{0.0};
   double progress_period{2.0};
+  int fifo_priority{0};  ///< > 0: the period loop under SCHED_FIFO at this priority when allowed
 
   static constexpr int kMocapDefaultPortInt() { return static_cast<int>(bridges::kMocapDefaultPort); }
 };
@@ -104,6 +106,9 @@ VehicleConfig readConfig(const std::string& path) {
   }
   c.progress_period = root.get<double>("progress_period", c.progress_period);
   root.require(c.progress_period >= 0.0, "progress_period", "a period >= 0 s (0: no progress lines)");
+  c.fifo_priority = root.get<int>("fifo_priority", c.fifo_priority);
+  root.require(c.fifo_priority >= 0 && c.fifo_priority <= 99, "fifo_priority",
+               "a SCHED_FIFO priority in 1..99, or 0 for the time-sharing scheduler");
   root.finish();
   return c;
 }
@@ -168,6 +173,17 @@ class Vehicle {
   ~Vehicle() { hardware::closeFd(udp_); }
 
   void run(double duration) {
+    // A flight controller owns its core; a time-shared vehicle loop on a busy machine wakes late now and then
+    // (race_firmware_serial on this 2-core VM beside other flights: 5-21 periods over 1 ms late in 24 s, under
+    // SCHED_FIFO 70: 1-8). It cannot help when the VM pauses as a whole (both processes ~100 ms at once).
+    if (c_.fifo_priority > 0) {
+      const int e = rt::setThisThreadFifo(c_.fifo_priority);
+      fifo_ = e == 0;
+      if (e != 0) {
+        std::fprintf(stderr, "agi firmware: warning: SCHED_FIFO %d refused (%s): the period loop time-shares\n",
+                     c_.fifo_priority, std::strerror(e));
+      }
+    }
     const double bytes_per_period = c_.baud / kBitsPerByte * static_cast<double>(kPeriodNs) * 1e-9;
     std::int64_t next = monotonicNs();
     start_ns_ = next;
@@ -199,12 +215,13 @@ class Vehicle {
     const auto& n = node_.counters();
     const auto& d = node_.decoder_counters();
     std::fprintf(out,
-                 "agi firmware: %.3f s simulated, %lld periods (%lld late, %lld re-anchored), mode %s, z %.3f m\n"
+                 "agi firmware: %.3f s simulated, %lld periods (%lld late, %lld re-anchored, %s), mode %s, z %.3f m\n"
                  "  rx: %llu bytes, %u frames, %u messages, %u commands, %u rejected frames (%u bytes dropped), "
                  "%u refusals, %u timeouts\n"
                  "  tx: %llu bytes, %u frames (%u feedback), %u dropped (TX buffer full), link load %.1f %% of %d baud\n"
                  "  mocap: %llu packets to 127.0.0.1:%d (%llu send errors)\n",
-                 sim_.time(), periods_, late_, reanchors_, modeName(node_.mode()), sim_.state().p.z(),
+                 sim_.time(), periods_, late_, reanchors_, fifo_ ? "SCHED_FIFO" : "SCHED_OTHER",
+                 modeName(node_.mode()), sim_.state().p.z(),
                  static_cast<unsigned long long>(rx_bytes_), n.frames_in, n.messages_in, n.commands_in,
                  d.frames_rejected(), d.bytes_dropped, n.refusals, n.timeouts,
                  static_cast<unsigned long long>(tx_bytes_), n.frames_out, n.feedback_out, n.tx_full, 100.0 * load(),
@@ -332,6 +349,7 @@ class Vehicle {
   long long periods_{0};
   long long late_{0};
   long long reanchors_{0};
+  bool fifo_{false};
   std::int64_t start_ns_{0};
   std::uint64_t rx_bytes_{0};
   std::uint64_t tx_bytes_{0};
@@ -364,6 +382,11 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--duration", duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  int fifo_priority = -1;
+  app.add_option("--fifo-priority", fifo_priority,
+                 "run the period loop under SCHED_FIFO at this priority when allowed (0: time-sharing; default: the "
+                 "config's fifo_priority, 0)")
+      ->check(CLI::Range(0, 99));
   app.add_flag("--quiet", quiet, "no progress lines");
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
@@ -383,6 +406,7 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
   }
   if (baud > 0) cfg->baud = baud;
   if (mocap_port >= 0) cfg->mocap_port = mocap_port;
+  if (fifo_priority >= 0) cfg->fifo_priority = fifo_priority;
 
   installStopHandlers();
   hardware::PtyPair pair;
