@@ -173,9 +173,10 @@ class Vehicle {
   ~Vehicle() { hardware::closeFd(udp_); }
 
   void run(double duration) {
-    // A flight controller owns its core; a time-shared vehicle loop on a busy machine wakes late now and then
-    // (race_firmware_serial on this 2-core VM beside other flights: 5-21 periods over 1 ms late in 24 s, under
-    // SCHED_FIFO 70: 1-8). It cannot help when the VM pauses as a whole (both processes ~100 ms at once).
+    // A flight controller owns its core; a time-shared vehicle loop on a busy machine wakes late now and then.
+    // Periods over 1 ms late per hover or race flight on this 2-core VM beside another engineer's flights:
+    // SCHED_OTHER 1-229 (median 56 of 11 runs), SCHED_FIFO 70: 1-65 (median 6 of 15). It cannot help when the VM
+    // pauses as a whole (both processes ~100 ms at once: a re-anchored timeline, a lost link).
     if (c_.fifo_priority > 0) {
       const int e = rt::setThisThreadFifo(c_.fifo_priority);
       fifo_ = e == 0;
