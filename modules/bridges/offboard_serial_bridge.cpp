@@ -23,7 +23,7 @@ Status OffboardSerialBridge::transmit(const Command& command, bool arm) {
   const Command c = command.mode == CommandMode::kNone ? Command::off(command.t) : command;
   if (offboard::packetFromCommand(c, arm, mass_, &packet) != Status::kOk) return Status::kInvalidInput;
   if (offboard::encode(packet, bytes_) != Status::kOk) return Status::kInvalidInput;
-  if (!sink_.write(bytes_)) {
+  if (!sink_.write(bytes_, command.id)) {
     ++refused_;
     return Status::kNotReady;
   }

@@ -29,7 +29,7 @@ SbusBridge::SbusBridge(ByteSink& sink, const QuadrotorModel& model, const sbus::
   }
 }
 
-Status SbusBridge::write(double t) {
+Status SbusBridge::write(double t, std::uint64_t command_id) {
   // One frame per frame period: the line carries a 25-byte frame in 3 ms, and a receiver sends one every 7 ms
   // (or 14); a frame per tick would queue up behind the line. The newest command goes out in the next slot.
   if (frame_period_s_ > 0.0 && t - last_write_t_ < frame_period_s_ - 1e-9) {
@@ -37,7 +37,7 @@ Status SbusBridge::write(double t) {
     return Status::kOk;
   }
   if (sbus::encode(frame_, bytes_) != Status::kOk) return Status::kInvalidInput;
-  if (!sink_.write(bytes_)) {
+  if (!sink_.write(bytes_, command_id)) {
     ++refused_;
     return Status::kNotReady;
   }
@@ -50,13 +50,13 @@ Status SbusBridge::send(const Command& command) noexcept {
   const bool armed = command.mode == CommandMode::kCollectiveThrustBodyRates || sbus::isArmedIdle(command);
   const Status s = map_.channels(command, armed, &frame_);
   if (s != Status::kOk) return s;
-  return write(command.t);
+  return write(command.t, command.id);
 }
 
 Status SbusBridge::sendFailsafe(double t) noexcept {
   const Status s = map_.channels(Command::off(t), false, &frame_);
   if (s != Status::kOk) return s;
-  return write(t);
+  return write(t, 0);
 }
 
 }  // namespace agi

@@ -60,7 +60,7 @@ class SbusBridge final : public Bridge {
   const sbus::ChannelMap& map() const { return map_; }
 
  private:
-  Status write(double t);
+  Status write(double t, std::uint64_t command_id);
 
   ByteSink& sink_;
   sbus::ChannelMap map_;
