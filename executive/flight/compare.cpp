@@ -1,11 +1,13 @@
 #include "executive/flight/compare.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
 
+#include "executive/flight/path_latency_stand.hpp"
 #include "rt_tools/command_line.hpp"
 #include "rt_tools/json_text.hpp"
 
@@ -81,10 +83,21 @@ std::vector<ComparedFlight> runComparison(const CompareOptions& options) {
     FlightOptions fo;
     fo.out_dir = options.out_dir + "/" + label;
     fo.progress = false;
-    fo.realtime = false;  // lockstep: every flight sees the same simulated time, whatever the machine does
+    // Lockstep: every flight sees the same simulated time, whatever the machine does; a vehicle in another
+    // process runs in real time (it cannot be stepped).
+    const bool vehicle = loaded[i]->hasVehicle();
+    fo.realtime = vehicle;
     result.summary = loaded[i]->run(fo);
     result.summary.name = label;
     loaded[i].reset();  // frees the flight's log before the next one
+    if (vehicle && options.latency_stand) {
+      // The command latency of this flight's own path: the load-cell stand through the same vehicle process, line,
+      // bridge and flight controller (path_latency_stand.hpp), after the flight.
+      if (options.progress) std::fprintf(stderr, "agi compare: [%zu/%zu] %s: latency stand\n", i + 1, jobs.size(), label.c_str());
+      const PathStandResult stand = runPathLatencyStand(jobs[i].config, fo.out_dir + "/latency_stand");
+      result.summary.dead_time_ms = 1e3 * stand.fit.dead_time;
+      result.summary.tau_ms = 1e3 * stand.fit.tau;
+    }
     results.push_back(std::move(result));
   }
   return results;
@@ -93,22 +106,35 @@ std::vector<ComparedFlight> runComparison(const CompareOptions& options) {
 std::string comparisonTable(const std::vector<ComparedFlight>& flights) {
   std::ostringstream os;
   char line[512];
-  std::snprintf(line, sizeof line, "%-40s %-20s %-9s %8s %8s %8s %6s %9s %9s %9s %9s\n", "flight", "controller",
-                "completed", "rmse[m]", "max[m]", "maxT[N]", "gates", "outer50", "outer99", "inner50", "inner99");
+  std::snprintf(line, sizeof line, "%-40s %-20s %-9s %8s %8s %8s %6s %8s %8s %9s %9s %9s %9s\n", "flight",
+                "controller", "completed", "rmse[m]", "max[m]", "maxT[N]", "gates", "dead[ms]", "tau[ms]", "outer50",
+                "outer99", "inner50", "inner99");
   os << line;
   for (const ComparedFlight& f : flights) {
     const FlightSummary& s = f.summary;
     std::string gates = "-";
     if (s.gates_total > 0) gates = std::to_string(s.gates_passed).append("/").append(std::to_string(s.gates_total));
-    std::snprintf(line, sizeof line, "%-40s %-20s %-9s %8.3f %8.3f %8.1f %6s %9s %9s %9s %9s\n", s.name.c_str(),
-                  s.controller.c_str(), s.completed ? "yes" : "NO", s.rmse_m, s.max_err_m, s.max_thrust_n,
-                  gates.c_str(), us(s.outer_time.p50_ns, s.outer_time.count).c_str(),
+    const auto ms = [](double v) {
+      char b[32];
+      if (std::isfinite(v)) {
+        std::snprintf(b, sizeof b, "%.1f", v);
+      } else {
+        std::snprintf(b, sizeof b, "-");
+      }
+      return std::string(b);
+    };
+    std::snprintf(line, sizeof line, "%-40s %-20s %-9s %8.3f %8.3f %8.1f %6s %8s %8s %9s %9s %9s %9s\n",
+                  s.name.c_str(), s.controller.c_str(), s.completed ? "yes" : "NO", s.rmse_m, s.max_err_m,
+                  s.max_thrust_n, gates.c_str(), ms(s.dead_time_ms).c_str(), ms(s.tau_ms).c_str(),
+                  us(s.outer_time.p50_ns, s.outer_time.count).c_str(),
                   us(s.outer_time.p99_ns, s.outer_time.count).c_str(),
                   us(s.inner_time.p50_ns, s.inner_time.count).c_str(),
                   us(s.inner_time.p99_ns, s.inner_time.count).c_str());
     os << line;
   }
-  os << "(compute times in us per call: outer controller per outer tick, inner controller per tick; p50 and p99)\n";
+  os << "(compute times in us per call: outer controller per outer tick, inner controller per tick; p50 and p99;\n"
+        " dead time and time constant: the latency stand through each flight's own path, for flights whose vehicle\n"
+        " lives in another process)\n";
   std::set<std::string> references;
   for (const ComparedFlight& f : flights) references.insert(f.reference);
   if (references.size() > 1) {
@@ -140,6 +166,8 @@ int runCompareCommand(const std::vector<std::string>& args, const std::string& s
   CompareOptions o;
   o.source_dir = source_dir;
   bool no_plot = false, quiet = false;
+  bool no_stand = false;
+  app->add_flag("--no-latency-stand", no_stand, "skip the latency stand after each flight with a vehicle process");
   app->add_option("CONFIG", o.configs, "the flights' YAML files (each CONFIG's mission is flown)")->required();
   app->add_option("--pipeline", o.pipelines, "a pipeline file flown on every CONFIG's mission, in place of its own "
                                              "(repeat for several; default: each CONFIG's own pipeline)")
@@ -149,6 +177,7 @@ int runCompareCommand(const std::vector<std::string>& args, const std::string& s
   app->add_flag("--no-plot", no_plot, "no DIR/compare.png");
   app->add_flag("--quiet", quiet, "no progress lines on stderr");
   if (const std::optional<int> code = cli::parse(*app, args)) return *code;
+  o.latency_stand = !no_stand;
   o.plot = !no_plot;
   o.progress = !quiet;
   const std::vector<ComparedFlight> flights = runComparison(o);

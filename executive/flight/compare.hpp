@@ -23,6 +23,8 @@ struct CompareOptions {
   bool json{false};
   bool plot{true};
   bool progress{true};
+  /// After each flight with a vehicle process, the latency stand through its path (dead_time_ms, tau_ms).
+  bool latency_stand{true};
   std::string source_dir;  ///< the repository (for the plotting script)
 };
 

@@ -101,6 +101,8 @@ class Flight {
   FlightSummary run(const FlightOptions& options);
 
   Executive& executive() { return *executive_; }
+  /// The vehicle lives in another process (a `vehicle:` section): real time only.
+  bool hasVehicle() const { return vehicle_ != nullptr; }
   const Reference& reference() const { return mission_->reference(); }
   const QuadrotorModel& model() const { return model_; }
   /// The IPC set-up (ipc: section), or null.
