@@ -40,7 +40,7 @@ std::uint64_t le_u64(const std::array<std::uint8_t, kMocapPacketSize>& b, std::s
 }
 
 TEST(MocapPacket, SizeIsTheSumOfTheFields) {
-  EXPECT_EQ(kMocapPacketSize, 8U + 4U + 8U + 8U + 8U + 24U + 32U + 24U + 32U + 24U + 24U + 8U + 1U + 2U);
+  EXPECT_EQ(kMocapPacketSize, 8U + 4U + 8U + 8U + 8U + 24U + 32U + 24U + 32U + 24U + 24U + 8U + 32U + 1U + 2U);
 }
 
 TEST(MocapPacket, FieldsSitAtTheDocumentedLittleEndianOffsets) {

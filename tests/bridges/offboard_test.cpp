@@ -13,6 +13,7 @@
 #include "modules/bridges/bridge_registry.hpp"
 #include "modules/bridges/offboard_bridge.hpp"
 #include "modules/bridges/offboard_packet.hpp"
+#include "modules/bridges/offboard_serial_bridge.hpp"
 #include "modules/bridges/offboard_vehicle.hpp"
 #include "modules/bridges/radio_link_model.hpp"
 #include "modules/core/params.hpp"
@@ -405,6 +406,54 @@ TEST(OffboardBridgeRegistry, BuildsFromYamlAndNeedsASimulator) {
   EXPECT_THROW(makeBridge(ParamNode::fromString("type: offboard\nlink: {baud: 115200, parity: even}\n", "b.yaml"),
                           targets),
                ConfigError);
+}
+
+// Over a real line (a flight with a vehicle process): packets into a ByteSink, one per period, armed unless off.
+TEST(OffboardSerialBridge, WritesOnePacketPerPeriodArmedUnlessOffAndCountsRefusals) {
+  struct Sink final : ByteSink {
+    bool write(std::span<const std::uint8_t> frame, std::uint64_t /*command_id*/) noexcept override {
+      if (refuse) return false;
+      packets.emplace_back(frame.begin(), frame.end());
+      return true;
+    }
+    std::vector<std::vector<std::uint8_t>> packets;
+    bool refuse{false};
+  } sink;
+  const QuadrotorModel m = kingfisher();
+  OffboardSerialBridge bridge(sink, m.mass, 0.01);
+  for (int k = 0; k < 10; ++k) {  // 500 Hz ticks for 20 ms: two packets at 100 Hz
+    ASSERT_EQ(bridge.send(Command::collectiveThrustBodyRates(0.002 * k, 9.0, Vector3(0.1, 0.0, 0.0))), Status::kOk);
+  }
+  ASSERT_EQ(sink.packets.size(), 2U);
+  EXPECT_EQ(bridge.held(), 8U);
+  offboard::Packet p;
+  ASSERT_EQ(offboard::decode(sink.packets[1], &p), offboard::DecodeStatus::kOk);
+  EXPECT_TRUE(p.arm);
+  EXPECT_NEAR(p.values[0], 9.0 / m.mass, 1e-12);
+  EXPECT_DOUBLE_EQ(p.t, 0.010);
+  ASSERT_EQ(bridge.sendFailsafe(0.020), Status::kOk);
+  ASSERT_EQ(offboard::decode(sink.packets.back(), &p), offboard::DecodeStatus::kOk);
+  EXPECT_FALSE(p.arm);
+  sink.refuse = true;
+  EXPECT_EQ(bridge.send(Command::collectiveThrustBodyRates(0.030, 9.0, Vector3::Zero())), Status::kNotReady);
+  EXPECT_EQ(bridge.refused(), 1U);
+  EXPECT_THROW(OffboardSerialBridge(sink, 0.0), ConfigError);
+  EXPECT_THROW(OffboardSerialBridge(sink, m.mass, 0.5), ConfigError);
+}
+
+TEST(OffboardBridgeRegistry, WithASerialLineItWritesPacketsAndRefusesRadioKeys) {
+  struct Sink final : ByteSink {
+    bool write(std::span<const std::uint8_t>, std::uint64_t) noexcept override { return true; }
+  } sink;
+  const QuadrotorModel m = kingfisher();
+  BridgeTargets targets;
+  targets.byte_sink = &sink;
+  targets.quadrotor = &m;
+  EXPECT_STREQ(makeBridge(ParamNode::fromString("type: offboard\nperiod: 0.01\n", "b.yaml"), targets)->name(),
+               "offboard");
+  EXPECT_THROW(makeBridge(ParamNode::fromString("type: offboard\nlink: {baud: 115200}\n", "b.yaml"), targets),
+               ConfigError);
+  EXPECT_THROW(makeBridge(ParamNode::fromString("type: offboard\nperiod: 0.001\n", "b.yaml"), targets), ConfigError);
 }
 
 }  // namespace
