@@ -9,6 +9,7 @@ namespace agi {
 
 std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::string& pipeline_file) {
   registerIpcEstimator();  // `type: ipc` pipelines (idempotent)
+  ParamFileLog opened;  // the files the loaders open: what an input log records
   const ParamNode root = ParamNode::fromFile(path);
   std::unique_ptr<Flight> f(new Flight());
   f->name_ = std::filesystem::path(path).stem().string();
@@ -80,6 +81,7 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
                                      "a box that holds the start on the ground and the take-off above it");
   }
 
+  f->takeoff_height_ = pilot_params.takeoff_height;
   auto pilot = std::make_unique<Pilot>(pilot_params, f->model_, std::move(pipeline), std::move(backup), guard);
   f->executive_ = std::make_unique<Executive>(exec_params, std::move(simulator), std::move(pilot));
   if (f->vehicle_) f->executive_->setMeasurementSource(&f->vehicle_->source());
@@ -103,6 +105,7 @@ std::unique_ptr<Flight> Flight::fromFile(const std::string& path, const std::str
   f->mission_ = std::make_unique<Mission>(mission_params, std::move(reference));
   // Room for the whole mission at the tick rate: the log never reallocates during the flight.
   f->log_ = std::make_unique<FlightLog>(static_cast<std::size_t>(mission_params.timeout * exec_params.rate_hz) + 16);
+  f->opened_files_ = opened.files();
   return f;
 }
 

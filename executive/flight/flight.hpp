@@ -10,7 +10,11 @@
 //   pipeline:  {estimator, sampler, controller, bridge}, each with its `type:`
 //   backup_pipeline: optional, the same schema: what the guard switches to (or switch_pipeline asks for)
 //   guard:     optional, see GuardParams (guard.hpp): box, watch, max_speed, max_tilt_deg, max_stale
-//   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout}
+//   mission:   {reference: {type: ...}, track: optional gates to judge, hover_before, hover_after, land, timeout,
+//               max_error (2 m), arm_after, armed_idle}
+// Verdict: completed only when the mission ran to its end, the vehicle rose at least half its take-off height,
+// the position error over the reference stayed finite and within mission.max_error, and every gate was passed;
+// any other ending names why (FlightVerdict.* tests).
 //   vehicle:   optional, see vehicle_session.hpp: the vehicle lives in another process behind a serial line
 //              (`agi firmware`): no simulator here, the pipelines' `bridge: {type: serial}`, measurements from the
 //              link's feedback and the vehicle's mocap datagrams; real-time flights only
@@ -123,6 +127,7 @@ class Flight {
   // runtime, RouDi and the vehicle's link.
   std::unique_ptr<VehicleSession> vehicle_;
   QuadState initial_;  ///< where the vehicle stands at the start
+  double takeoff_height_{1.0};  ///< the pilot's take-off height [m] (a flight that never rose half of it did not fly)
   std::unique_ptr<IpcSession> ipc_;
   std::unique_ptr<IpcTap> ipc_tap_;
   IpcEstimator* ipc_estimator_{nullptr};  ///< the primary pipeline's, when it is `type: ipc`
@@ -131,6 +136,7 @@ class Flight {
   std::string name_;
   std::string config_path_;    ///< the file fromFile() read, and the pipeline file that replaced its section
   std::string pipeline_file_;
+  std::vector<std::string> opened_files_;  ///< what the loaders opened building this flight (the input log's files)
   bool record_inputs_{false};  ///< the configuration's `record_inputs`
   std::optional<trace::TraceWriterOptions> trace_;  ///< the configuration's `trace:` section
   QuadrotorModel model_;

@@ -132,7 +132,7 @@ FlightSummary Flight::run(const FlightOptions& options) {
     if (ex.params().realtime)
       throw ConfigError(config_path_ + ": record_inputs: inputs are recorded in lockstep flights only (not --realtime)");
     recorder = std::make_unique<InputRecorder>(dir + "/flight_inputs.bin",
-                                               RecordedConfig::collect(config_path_, pipeline_file_),
+                                               RecordedConfig::ofOpenedFiles(config_path_, pipeline_file_, opened_files_),
                                                ex.params().rate_hz, ex.params().outerDivisor());
     ex.setInputObserver(recorder.get());
   }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -146,6 +147,25 @@ FlightSummary Flight::summarise(double wall_time_s) const {
   s.failure = mission_->failure();
   if (s.failure.empty() && !mission_->done()) s.failure = "mission did not finish";
   if (s.failure.empty() && n == 0) s.failure = "the reference was never flown";
+  // An honest verdict: the vehicle flew (rose at least half its take-off height), the error was finite and
+  // within the mission's bound.
+  double highest = -std::numeric_limits<double>::infinity();
+  for (const FlightLogRow& r : log_->rows()) highest = std::max(highest, r.truth.p.z());
+  if (s.failure.empty() && !(highest - initial_.p.z() >= 0.5 * takeoff_height_)) {
+    char why[160];
+    std::snprintf(why, sizeof why, "the vehicle never took off (highest %.2f m above its start, take-off height %.2f m)",
+                  highest - initial_.p.z(), takeoff_height_);
+    s.failure = why;
+  }
+  if (s.failure.empty() && !(std::isfinite(s.rmse_m) && std::isfinite(s.max_err_m))) {
+    s.failure = "the position error over the reference is not finite";
+  }
+  if (s.failure.empty() && s.max_err_m > mission_->params().max_error) {
+    char why[160];
+    std::snprintf(why, sizeof why, "position error %.3f m over the reference beyond the bound %.3f m (mission.max_error)",
+                  s.max_err_m, mission_->params().max_error);
+    s.failure = why;
+  }
   if (s.failure.empty() && judge && s.gates_passed < s.gates_total) {
     s.failure = "passed " + std::to_string(s.gates_passed) + " of " + std::to_string(s.gates_total) + " gates";
   }

@@ -18,7 +18,13 @@ MissionParams MissionParams::fromParams(const ParamNode& node) {
   node.require(p.armed_idle >= 0.0 && p.armed_idle <= 30.0, "armed_idle", "a time in [0, 30] s");
   p.land = node.get<bool>("land", p.land);
   p.timeout = node.get<double>("timeout", p.timeout);
-  node.require(p.timeout > 0.0, "timeout", "a positive time [s]");
+  // The flight log is sized for the whole timeout at set-up (no allocation in flight): bounded, so that a typo
+  // (1e12) is an error naming the key rather than an allocation failure.
+  node.require(std::isfinite(p.timeout) && p.timeout > 0.0 && p.timeout <= 1200.0, "timeout",
+               "a time in (0, 1200] s (the flight log is sized for it)");
+  p.max_error = node.get<double>("max_error", p.max_error);
+  node.require(std::isfinite(p.max_error) && p.max_error > 0.0, "max_error",
+               "a positive bound [m] on the position error over the reference");
   return p;
 }
 

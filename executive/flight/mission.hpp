@@ -25,6 +25,9 @@ struct MissionParams {
   double armed_idle{0.2};
   bool land{true};
   double timeout{300.0};     ///< [s] of simulated time
+  /// [m] the largest position error over the reference a completed flight may have (the verdict's bound; a
+  /// flight beyond it is not completed, whatever else it did).
+  double max_error{2.0};
 
   static MissionParams fromParams(const ParamNode& node);
 };
@@ -39,6 +42,7 @@ class Mission {
   bool done() const { return step_ == Step::kDone; }
   bool failed() const { return !failure_.empty(); }
   const std::string& failure() const { return failure_; }
+  const MissionParams& params() const { return params_; }
   /// Time the reference started and its planned end [s]; NaN before it started.
   double referenceStart() const { return reference_start_; }
   double referenceEnd() const { return reference_start_ + reference_->duration(); }

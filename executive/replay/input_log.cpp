@@ -1,6 +1,7 @@
 // The input log's content types: configuration capture, field orders, fingerprints.
 #include "executive/replay/input_log.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -15,8 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool isYaml(const fs::path& p) { return p.extension() == ".yaml" || p.extension() == ".yml"; }
-
 std::string readBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot read the file (to record it in the input log)");
@@ -25,7 +24,7 @@ std::string readBytes(const std::string& path) {
   return os.str();
 }
 
-// Every file a configuration names, as ParamNode::getPath resolves its strings.
+// Each file once, in order, with its bytes and fingerprint.
 class FileCollector {
  public:
   explicit FileCollector(RecordedConfig* out) : out_(out) {}
@@ -37,34 +36,10 @@ class FileCollector {
     f.path = abs;
     f.bytes = readBytes(abs);
     f.fnv1a = fnv1a64(f.bytes);
-    const std::string text = f.bytes;
     out_->files.push_back(std::move(f));
-    if (!isYaml(abs)) return;
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception&) {
-      return;  // the flight's own loader names the syntax error
-    }
-    walk(root, fs::path(abs).parent_path());
   }
 
  private:
-  void walk(const YAML::Node& node, const fs::path& dir) {
-    if (node.IsMap()) {
-      for (const auto& kv : node) walk(kv.second, dir);
-    } else if (node.IsSequence()) {
-      for (const auto& e : node) walk(e, dir);
-    } else if (node.IsScalar()) {
-      const std::string& s = node.Scalar();
-      if (s.empty() || s.size() > 4096) return;
-      const fs::path p(s);
-      const fs::path candidate = p.is_absolute() ? p : (dir / p).lexically_normal();
-      std::error_code ec;
-      if (fs::is_regular_file(candidate, ec)) add(candidate.string());
-    }
-  }
-
   RecordedConfig* out_;
   std::set<std::string> seen_;
 };
@@ -159,12 +134,21 @@ std::uint64_t fnv1a64(const std::string& bytes) {
 }
 
 RecordedConfig RecordedConfig::collect(const std::string& config, const std::string& pipeline_file) {
+  return ofOpenedFiles(config, pipeline_file, {});
+}
+
+RecordedConfig RecordedConfig::ofOpenedFiles(const std::string& config, const std::string& pipeline_file,
+                                             const std::vector<std::string>& opened) {
   RecordedConfig c;
   c.config = fs::absolute(fs::path(config)).lexically_normal().string();
   if (!pipeline_file.empty()) c.pipeline_file = fs::absolute(fs::path(pipeline_file)).lexically_normal().string();
   FileCollector collector(&c);
   collector.add(c.config);
   if (!c.pipeline_file.empty()) collector.add(c.pipeline_file);
+  for (const std::string& path : opened) {
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec)) collector.add(path);  // a getPath whose file the loader did not need
+  }
   return c;
 }
 
@@ -192,5 +176,22 @@ RecordedTick RecordedTick::of(std::uint64_t index, double t, bool outer, const P
 
 InputLogError::InputLogError(const std::string& file, std::size_t offset, const std::string& expected)
     : std::runtime_error(file + ": byte " + std::to_string(offset) + ": " + expected), offset_(offset) {}
+
+std::string unsafeRecordedPath(const std::string& path) {
+  if (path.empty()) return "an empty path";
+  if (path.size() > 4096) return "a path longer than 4096 bytes";
+  if (path.find('\0') != std::string::npos) return "a path with a NUL byte";
+  if (path[0] != '/') return "a relative path (recorded paths are absolute)";
+  if (path.size() > 1 && path.back() == '/') return "a path that ends in '/'";
+  if (path.find("//") != std::string::npos) return "a path with an empty component ('//')";
+  std::size_t at = 1;
+  while (at <= path.size()) {
+    const std::size_t end = std::min(path.find('/', at), path.size());
+    const std::string part = path.substr(at, end - at);
+    if (part == "." || part == "..") return "a path with a '" + part + "' component (it could leave the replay's folder)";
+    at = end + 1;
+  }
+  return {};
+}
 
 }  // namespace agi

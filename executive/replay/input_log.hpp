@@ -77,16 +77,24 @@ struct RecordedFile {
   std::string bytes;
 };
 
+/// Whether a recorded path may be recreated inside a private folder: absolute, lexically normal (no "." or ".."
+/// component, no doubled or trailing '/'), no NUL, at most 4096 bytes. Replay writes a recorded file at
+/// <its folder><path>, so anything else could land outside that folder. Empty when safe, else why not.
+std::string unsafeRecordedPath(const std::string& path);
+
 /// The configuration a flight was built from: its YAML and every file it names.
 struct RecordedConfig {
   std::string config;         ///< absolute path of the flight's YAML
   std::string pipeline_file;  ///< "" or the file that replaced its `pipeline:` section
   std::vector<RecordedFile> files;
 
-  /// Reads `config` (and `pipeline_file`) and every file their string values name, recursively through YAML
-  /// files: a string value is a file when, resolved as ParamNode::getPath resolves it, it names a regular file.
-  /// Throws ConfigError when a file cannot be read.
+  /// `config` and `pipeline_file` alone (ofOpenedFiles with nothing opened). Throws ConfigError when a file
+  /// cannot be read.
   static RecordedConfig collect(const std::string& config, const std::string& pipeline_file = "");
+  /// Exactly `opened` (the files the flight's loaders opened: ParamFileLog), config and pipeline_file first;
+  /// paths that are not regular files are skipped. Throws ConfigError when a file cannot be read.
+  static RecordedConfig ofOpenedFiles(const std::string& config, const std::string& pipeline_file,
+                                      const std::vector<std::string>& opened);
   const RecordedFile* find(const std::string& path) const;
 };
 

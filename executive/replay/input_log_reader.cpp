@@ -40,14 +40,29 @@ InputLogReader::InputLogReader(const std::string& path) : path_(path) {
   header_.rate_hz = f64();
   need(4, "the outer divisor (u32)");
   header_.outer_divisor = u32();
-  header_.config.config = str("the configuration's path");
+  // Every recorded path is checked before anything uses it: replay recreates the files at <its folder><path>.
+  auto checked = [this](const char* what) {
+    const std::size_t at = in_.offset();
+    std::string p = str(what);
+    if (const std::string why = unsafeRecordedPath(p); !why.empty()) {
+      throw InputLogError(path_, at, std::string(what) + " '" + p.substr(0, 200) + "' is " + why);
+    }
+    return p;
+  };
+  header_.config.config = checked("the configuration's path");
   header_.config.pipeline_file = str("the pipeline file's path");
+  if (!header_.config.pipeline_file.empty()) {
+    if (const std::string why = unsafeRecordedPath(header_.config.pipeline_file); !why.empty()) {
+      throw InputLogError(path_, in_.offset(), "the pipeline file's path '" + header_.config.pipeline_file.substr(0, 200) +
+                                                   "' is " + why);
+    }
+  }
   need(4, "the number of configuration files (u32)");
   const std::uint32_t n = u32();
   for (std::uint32_t i = 0; i < n; ++i) {
     RecordedFile f;
     const std::string which = "configuration file " + std::to_string(i + 1) + " of " + std::to_string(n);
-    f.path = str((which + ": its path").c_str());
+    f.path = checked((which + ": its path").c_str());
     need(8, (which + ": its fingerprint (u64)").c_str());
     f.fnv1a = u64();
     const std::size_t bytes_at = in_.offset();

@@ -54,6 +54,11 @@ class ConfigCopy {
     if (::mkdtemp(templ.data()) == nullptr) throw std::runtime_error("replay: cannot create a temporary folder");
     root_ = templ;
     try {
+      for (const RecordedFile& f : config_.files) {  // every path checked before the first file is written
+        if (const std::string why = unsafeRecordedPath(f.path); !why.empty()) {
+          throw ConfigError("replay: the recorded file '" + f.path + "' is " + why + "; nothing written");
+        }
+      }
       for (const RecordedFile& f : config_.files) {
         std::string bytes = f.bytes;
         if (isYaml(f.path)) {
@@ -165,6 +170,10 @@ class ConfigCopy {
   }
 
   void write(const std::string& recorded, const std::string& bytes) const {
+    // Never outside the private folder, whatever reached here (the reader refuses such paths already).
+    if (const std::string why = unsafeRecordedPath(recorded); !why.empty()) {
+      throw ConfigError("replay: the recorded file '" + recorded + "' is " + why + "; nothing written");
+    }
     const fs::path p(local(recorded));
     fs::create_directories(p.parent_path());
     std::ofstream out(p, std::ios::binary);

@@ -1,11 +1,14 @@
 #include "modules/core/params.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace agi {
 namespace {
+
+thread_local ParamFileLog* g_file_log = nullptr;  // the innermost ParamFileLog of this thread
 
 std::string describe(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "<missing>";
@@ -32,7 +35,20 @@ const char* expectedType<std::string>() { return "a string"; }
 
 }  // namespace
 
+ParamFileLog::ParamFileLog() : outer_(g_file_log) { g_file_log = this; }
+ParamFileLog::~ParamFileLog() { g_file_log = outer_; }
+
+void ParamFileLog::note(const std::string& path) {
+  for (ParamFileLog* log = g_file_log; log != nullptr; log = log->outer_) {
+    std::error_code ec;
+    const std::string p = std::filesystem::absolute(std::filesystem::path(path), ec).lexically_normal().string();
+    if (ec) continue;
+    if (std::find(log->files_.begin(), log->files_.end(), p) == log->files_.end()) log->files_.push_back(p);
+  }
+}
+
 ParamNode ParamNode::fromFile(const std::string& path) {
+  ParamFileLog::note(path);
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the file (does it exist, relative to " +
                              std::filesystem::current_path().string() + "?)");
@@ -187,8 +203,10 @@ Vector3 ParamNode::as<Vector3>() const {
 
 std::string ParamNode::getPath(const std::string& key) const {
   const std::filesystem::path p(get<std::string>(key));
-  if (p.is_absolute()) return p.string();
-  return (std::filesystem::path(directory()) / p).lexically_normal().string();
+  const std::string resolved =
+      p.is_absolute() ? p.string() : (std::filesystem::path(directory()) / p).lexically_normal().string();
+  ParamFileLog::note(resolved);
+  return resolved;
 }
 
 ParamNode ParamNode::child(const std::string& key) const {

@@ -34,6 +34,24 @@ class ConfigError : public std::runtime_error {
 /// "<component>: key '<key>': expected <expected>".
 ConfigError paramError(const std::string& component, const ParamError& error);
 
+/// The files the loaders open while it lives, on this thread: every ParamNode::fromFile and every getPath (a key
+/// that names a file a loader reads: a quadrotor, a trajectory CSV), absolute and lexically normal, in order,
+/// without repeats. An input log records exactly these (executive/replay), not every string that names a file.
+class ParamFileLog {
+ public:
+  ParamFileLog();
+  ~ParamFileLog();
+  ParamFileLog(const ParamFileLog&) = delete;
+  ParamFileLog& operator=(const ParamFileLog&) = delete;
+  const std::vector<std::string>& files() const { return files_; }
+  /// Called by the loaders; does nothing when no log lives on this thread.
+  static void note(const std::string& path);
+
+ private:
+  ParamFileLog* outer_;
+  std::vector<std::string> files_;
+};
+
 class ParamNode {
  public:
   /// Loads a YAML file; a missing file or a syntax error throws ConfigError naming the file (and line).

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "test_flight_setup.hpp"
 
@@ -62,6 +63,58 @@ TEST(Flight, SummaryJsonHasTheDocumentedKeys) {
                           "\"ticks\": 3"}) {
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
   }
+}
+
+// Honest verdicts: a vehicle that cannot leave the ground (a 30 N downward push) is not "completed", whatever
+// the mission's steps did; a flight beyond the mission's error bound is not either. Each names why.
+FlightSummary flyText(const std::string& name, const std::string& yaml) {
+  const auto dir = std::filesystem::temp_directory_path() / ("agi_verdict_" + name);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / (name + ".yaml")).string();
+  {
+    std::ofstream out(path);
+    out << yaml;
+  }
+  auto flight = Flight::fromFile(path);
+  FlightOptions options;
+  options.progress = false;
+  options.out_dir = (dir / "out").string();
+  const FlightSummary s = flight->run(options);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  return s;
+}
+
+std::string hoverWith(const std::string& simulator_extra, const std::string& mission_extra) {
+  const std::string src = test::sourceDir();
+  return "quadrotor: " + src + "/hardware/quads/kingfisher.yaml\n"
+         "simulator: {dt: 0.001, integrator: rk4, rotor_model: {type: quadratic}, " + simulator_extra + "}\n"
+         "executive: {rate_hz: 500}\npilot: {takeoff_height: 1.0}\n"
+         "pipeline: " + src + "/configs/common/geometric_pipeline.yaml\n"
+         "mission:\n  reference: {type: hover, position: [0.0, 0.0, 1.0], yaw: 0.0, duration: 1.0}\n"
+         "  hover_before: 0.2\n  hover_after: 0.2\n  timeout: 20\n" + mission_extra;
+}
+
+TEST(FlightVerdict, AVehicleThatNeverTakesOffIsNotCompleted) {
+  const FlightSummary s = flyText("grounded", hoverWith("disturbance: {force: [0.0, 0.0, -30.0]}", ""));
+  EXPECT_FALSE(s.completed);
+  EXPECT_NE(s.failure.find("never took off"), std::string::npos) << s.failure;
+}
+
+TEST(FlightVerdict, AnErrorBeyondTheMissionsBoundIsNotCompleted) {
+  auto circle = [](const std::string& extra) {
+    std::string yaml = hoverWith("ground: {enabled: true}", extra);
+    const std::string hover = "reference: {type: hover, position: [0.0, 0.0, 1.0], yaw: 0.0, duration: 1.0}";
+    yaml.replace(yaml.find(hover), hover.size(),
+                 "reference: {type: circle, centre: [0.0, 0.0, 1.0], radius: 1.0, speed: 2.0, laps: 0.5, ramp_time: 0.5}");
+    return yaml;
+  };
+  const FlightSummary ok = flyText("bounded", circle(""));
+  ASSERT_TRUE(ok.completed) << ok.failure;
+  ASSERT_GT(ok.max_err_m, 0.0);
+  const FlightSummary tight = flyText("tight", circle("  max_error: " + std::to_string(0.5 * ok.max_err_m) + "\n"));
+  EXPECT_FALSE(tight.completed);
+  EXPECT_NE(tight.failure.find("mission.max_error"), std::string::npos) << tight.failure;
 }
 
 }  // namespace

@@ -333,5 +333,69 @@ TEST_F(Replay, RecordingATickAllocatesNothing) {
   ex->setInputObserver(nullptr);
 }
 
+// Recording takes the files the loaders opened, not every string that names a file: a quadrotor whose `name:`
+// is the path of another file (here a stand-in for a secret) does not put that file into the log.
+TEST_F(Replay, SecurityRecordingTakesOnlyTheFilesTheLoadersOpened) {
+  const std::string secret = *dir_ + "/secret.txt";
+  writeAll(secret, "not configuration\n");
+  std::string quad = readAll(test::sourceDir() + "/hardware/quads/kingfisher.yaml");
+  const std::size_t at = quad.find("name:");
+  ASSERT_NE(at, std::string::npos);
+  quad.replace(at, quad.find('\n', at) - at, "name: " + secret);
+  writeAll(*dir_ + "/named_quad.yaml", quad);
+  std::string config = geometricConfig(test::sourceDir());
+  config.replace(0, config.find('\n'), "quadrotor: " + *dir_ + "/named_quad.yaml");
+  unsigned long ticks = 0;
+  const std::string log = record("named", config, &ticks);
+  InputLogReader reader(log);
+  bool quad_recorded = false;
+  for (const RecordedFile& f : reader.header().config.files) {
+    EXPECT_NE(f.path, fs::absolute(secret).lexically_normal().string()) << "a string that names a file was recorded";
+    if (f.path.find("named_quad.yaml") != std::string::npos) quad_recorded = true;
+  }
+  EXPECT_TRUE(quad_recorded);
+  EXPECT_TRUE(replayInputLog(log).identical());
+}
+
+// A crafted input log whose recorded paths would leave replay's private folder ('..' components, relative paths)
+// is refused by the reader, naming the byte offset, before a single file is written.
+TEST(ReplaySecurity, RecordedPathsThatWouldLeaveThePrivateFolderAreRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = fs::temp_directory_path() / ("agi_replay_security_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path escape = dir / "escaped.yaml";  // where "/../../..<dir>/escaped.yaml" would land from any root
+  auto craft = [&](const std::string& name, const std::string& evil) {
+    RecordedConfig c;
+    c.config = "/flight/config.yaml";
+    c.files.push_back({c.config, fnv1a64("quadrotor: x\n"), "quadrotor: x\n"});
+    c.files.push_back({evil, fnv1a64("pwned\n"), "pwned\n"});
+    const std::string log = (dir / (name + ".bin")).string();
+    InputRecorder recorder(log, c, 500.0, 1);
+    recorder.finish();
+    return log;
+  };
+  std::string dots = "/../../../../../../../../..";
+  const std::vector<std::pair<std::string, std::string>> attacks = {
+      {"dotdot", dots + escape.string()},
+      {"relative", "relative/escaped.yaml"},
+      {"dot", "/flight/./x.yaml"},
+      {"doubled", "/flight//x.yaml"}};
+  for (const auto& [name, evil] : attacks) {
+    const std::string log = craft(name, evil);
+    try {
+      replayInputLog(log);
+      ADD_FAILURE() << name << ": replayed";
+    } catch (const InputLogError& e) {
+      EXPECT_NE(std::string(e.what()).find("configuration file 2 of 2: its path"), std::string::npos) << e.what();
+      EXPECT_GT(e.offset(), 0u);
+    }
+    EXPECT_FALSE(fs::exists(escape)) << name;
+  }
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "relative"));
+  EXPECT_EQ(unsafeRecordedPath("/a/b.yaml"), "");
+  EXPECT_NE(unsafeRecordedPath(std::string("/a/b\0c", 7)), "");
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
 }  // namespace
 }  // namespace agi
