@@ -10,7 +10,7 @@ vehicle:
   args: [firmware, common/firmware_vehicle_race.yaml, --pty, "{pty}", --mocap-port, "{mocap_port}"]
   pty_owner: vehicle
   baud: 1000000
-  link_timeout: 0.1
+  link_timeout: 0.3             # [s] no feedback this long: lost (this VM pauses processes up to ~0.1 s at times)
   mocap_port: 0                 # any free port, passed to the vehicle as {mocap_port}
   start_timeout: 10
 executive:
