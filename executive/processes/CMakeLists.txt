@@ -19,8 +19,9 @@ target_link_libraries(agi_betaflight_process PUBLIC agi_vehicle_process_io agi_l
 target_compile_definitions(agi_betaflight_process PRIVATE
   AGI_BETAFLIGHT_SITL_ELF_DEFAULT="${AGI_BETAFLIGHT_SITL_ELF}" AGI_BETAFLIGHT_SRC_DEFAULT="${AGI_BETAFLIGHT_SRC}")
 # The line end and the motion-capture datagrams both vehicle processes share.
-add_library(agi_vehicle_process_io STATIC vehicle_port.cpp mocap_sender.cpp)
-target_link_libraries(agi_vehicle_process_io PUBLIC agi_hardware agi_mocap_packet agi_core)
+add_library(agi_vehicle_process_io STATIC vehicle_port.cpp mocap_sender.cpp vehicle_args.cpp)
+target_link_libraries(agi_vehicle_process_io PUBLIC agi_hardware agi_mocap_packet agi_core
+                                             PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
 # GCC 12 with sanitizer instrumentation reports std::variant's inactive members as maybe-uninitialized when
 # estimator_process.cpp sorts its vector of timed inputs (a false positive: only the active member is read); the
 # warning stays on in the normal build.

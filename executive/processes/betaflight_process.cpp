@@ -19,6 +19,7 @@
 #include "executive/links/sbus_port.hpp"
 #include "executive/processes/mocap_sender.hpp"
 #include "executive/processes/process_signals.hpp"
+#include "executive/processes/vehicle_args.hpp"
 #include "executive/processes/vehicle_port.hpp"
 #include "hardware/serial_port.hpp"
 #include "modules/bridges/betaflight_sitl_packets.hpp"
@@ -348,53 +349,23 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
                "controller, SBUS frames or offboard radio packets in over a serial line (a pseudo-terminal or a "
                "real port); motion capture and truth as UDP datagrams to 127.0.0.1",
                "agi betaflight"};
-  app.set_help_all_flag("--help-all", "Print this help and exit (agi --help lists every command this way)");
-  std::string config;
-  std::string pty;
-  std::string serial;
-  int mocap_port = -1;
-  double duration = 0.0;
-  bool quiet = false;
-  app.add_option("config", config, "vehicle configuration (configs/common/betaflight_vehicle_race.yaml)")->required();
-  auto* pty_opt = app.add_option("--pty", pty, "create a pseudo-terminal pair; PATH becomes a link to its slave");
-  auto* serial_opt = app.add_option("--serial", serial, "a real serial port (SBUS: 100000 baud 8E2, through an inverter)");
-  pty_opt->excludes(serial_opt);
-  app.add_option("--mocap-port", mocap_port, "UDP port on 127.0.0.1 for mocap and truth (0: none; default 45454)")
-      ->check(CLI::Range(0, 65535));
-  app.add_option("--duration", duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
-  std::string start;
-  app.add_option("--start", start, "where the vehicle stands: x,y,z,yaw [m, m, m, rad] (default: the config's start)");
-  app.add_flag("--quiet", quiet, "no progress lines");
-  bool stand = false;
-  app.add_flag("--stand", stand, "hold the vehicle on a load cell (too heavy to lift: weight 90 % of the rotors' "
-                                 "maximum thrust), for the latency stand through this path");
-  try {
-    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
-    app.parse(reversed);
-    if (pty.empty() && serial.empty()) throw CLI::RequiredError("--pty or --serial");
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  VehicleArgs a;
+  addVehicleOptions(app, a, "vehicle configuration (configs/common/betaflight_vehicle_sbus.yaml)",
+                    "a real serial port (SBUS: 100000 baud 8E2, through an inverter)");
+  if (const int code = parseVehicleArgs(app, args, a); code >= 0) return code;
 
   std::optional<BetaflightVehicleConfig> cfg;
   try {
-    cfg.emplace(readConfig(config));
+    cfg.emplace(readConfig(a.config));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "agi betaflight: %s\n", e.what());
     return 2;
   }
-  if (mocap_port >= 0) cfg->mocap_port = mocap_port;
-  if (stand) cfg->sim.disturbance.added_mass = 0.9 * cfg->model.collectiveThrustMax() / kGravity - cfg->model.mass;
-  if (!start.empty()) {
-    double x = NAN, y = NAN, z = NAN, yaw = NAN;
-    char tail = 0;
-    if (std::sscanf(start.c_str(), "%lf,%lf,%lf,%lf%c", &x, &y, &z, &yaw, &tail) != 4 || !std::isfinite(x) ||
-        !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(yaw)) {
-      std::fprintf(stderr, "agi betaflight: --start: expected x,y,z,yaw (four finite numbers), got '%s'\n", start.c_str());
-      return 2;
-    }
+  if (a.mocap_port >= 0) cfg->mocap_port = a.mocap_port;
+  if (a.stand) cfg->sim.disturbance.added_mass = standAddedMass(cfg->model.collectiveThrustMax(), cfg->model.mass);
+  if (!a.start.empty()) {
+    double x = 0, y = 0, z = 0, yaw = 0;
+    parseStart(a.start, &x, &y, &z, &yaw);
     cfg->start_position = Vector3(x, y, z);
     cfg->start_yaw = yaw;
   }
@@ -408,12 +379,12 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
     return 1;
   }
   VehiclePort port;
-  if (!pty.empty()) {
-    error = port.openPty(pty);
+  if (!a.pty.empty()) {
+    error = port.openPty(a.pty);
   } else if (cfg->input == Input::kSbus) {
-    error = port.openDevice(serial, [](const std::string& d, std::string& e) { return openSbusPort(d, e); });
+    error = port.openDevice(a.serial, [](const std::string& d, std::string& e) { return openSbusPort(d, e); });
   } else {
-    error = port.openDevice(serial, [](const std::string& d, std::string& e) {
+    error = port.openDevice(a.serial, [](const std::string& d, std::string& e) {
       const hardware::PortResult r = hardware::openSerialPort(d, 115200, 1);
       e = r.error;
       return r.fd;
@@ -425,7 +396,7 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
   }
   int rc = 0;
   try {
-    BetaflightVehicle vehicle(*cfg, sitl, port.fd(), quiet);
+    BetaflightVehicle vehicle(*cfg, sitl, port.fd(), a.quiet);
     error = vehicle.start();
     if (!error.empty()) {
       std::fprintf(stderr, "agi betaflight: %s\n", error.c_str());
@@ -436,7 +407,7 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
                 cfg->mocap_port > 0 ? "udp 127.0.0.1:" : "off ", cfg->mocap_port, sitl.version().c_str(),
                 static_cast<int>(sitl.pid()), sitl.realtime() ? " (SCHED_FIFO)" : "");
     std::fflush(stdout);
-    const Status s = vehicle.run(duration);
+    const Status s = vehicle.run(a.duration);
     if (s != Status::kOk) {
       std::fprintf(stderr, "agi betaflight: the loop stopped: %s\n", toString(s));
       rc = 1;

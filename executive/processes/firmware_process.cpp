@@ -21,6 +21,8 @@
 
 #include "executive/processes/mocap_sender.hpp"
 #include "executive/processes/process_signals.hpp"
+#include "executive/processes/vehicle_args.hpp"
+#include "executive/processes/vehicle_port.hpp"
 #include "firmware/node/flight_controller_node.hpp"
 #include "hardware/serial_port.hpp"
 #include "modules/bridges/mocap_packet.hpp"
@@ -328,107 +330,69 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
   CLI::App app{"agi firmware: the simulated vehicle with our flight-controller firmware behind a serial line "
                "(a pseudo-terminal or a real port); motion capture and truth as UDP datagrams to 127.0.0.1",
                "agi firmware"};
-  app.set_help_all_flag("--help-all", "Print this help and exit (agi --help lists every command this way)");
-  std::string config;
-  std::string pty;
-  std::string serial;
+  VehicleArgs a;
+  addVehicleOptions(app, a, "vehicle configuration (configs/vehicles/firmware.yaml)",
+                    "a real serial port (/dev/ttyUSB0, ...)");
   int baud = 0;
-  int mocap_port = -1;
-  double duration = 0.0;
-  bool quiet = false;
-  app.add_option("config", config, "vehicle configuration (configs/vehicles/firmware.yaml)")->required();
-  auto* pty_opt = app.add_option("--pty", pty, "create a pseudo-terminal pair; PATH becomes a link to its slave");
-  auto* serial_opt = app.add_option("--serial", serial, "a real serial port (/dev/ttyUSB0, ...)");
-  pty_opt->excludes(serial_opt);
   app.add_option("--baud", baud, "line rate [bit/s] (default: the config's link.baud, 1000000)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--mocap-port", mocap_port, "UDP port on 127.0.0.1 for mocap and truth (0: none; default 45454)")
-      ->check(CLI::Range(0, 65535));
-  app.add_option("--duration", duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
   int fifo_priority = -1;
   app.add_option("--fifo-priority", fifo_priority,
                  "run the period loop under SCHED_FIFO at this priority when allowed (0: time-sharing; default: the "
                  "config's fifo_priority, 0)")
       ->check(CLI::Range(0, 99));
-  app.add_flag("--quiet", quiet, "no progress lines");
-  bool stand = false;
-  app.add_flag("--stand", stand, "hold the vehicle on a load cell (too heavy to lift: weight 90 % of the rotors' "
-                                 "maximum thrust), for the latency stand through this path");
-  try {
-    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
-    app.parse(reversed);
-    if (pty.empty() && serial.empty()) throw CLI::RequiredError("--pty or --serial");
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const int code = parseVehicleArgs(app, args, a); code >= 0) return code;
 
   std::optional<VehicleConfig> cfg;
   try {
-    cfg.emplace(readConfig(config));
+    cfg.emplace(readConfig(a.config));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "agi firmware: %s\n", e.what());
     return 2;
   }
   if (baud > 0) cfg->baud = baud;
-  if (mocap_port >= 0) cfg->mocap_port = mocap_port;
+  if (a.mocap_port >= 0) cfg->mocap_port = a.mocap_port;
   if (fifo_priority >= 0) cfg->fifo_priority = fifo_priority;
-  if (stand) cfg->sim.disturbance.added_mass = 0.9 * cfg->model.collectiveThrustMax() / kGravity - cfg->model.mass;
+  if (a.stand) cfg->sim.disturbance.added_mass = standAddedMass(cfg->model.collectiveThrustMax(), cfg->model.mass);
+  if (!a.start.empty()) {
+    double x = 0, y = 0, z = 0, yaw = 0;
+    parseStart(a.start, &x, &y, &z, &yaw);
+    cfg->start_position = Vector3(x, y, z);
+    cfg->start_yaw = yaw;
+  }
 
   installStopHandlers();
-  hardware::PtyPair pair;
-  int fd = -1;
-  if (!pty.empty()) {
-    pair = hardware::openPtyPair();
-    if (!pair.ok()) {
-      std::fprintf(stderr, "agi firmware: %s\n", pair.error.c_str());
-      return 1;
-    }
-    const std::string e = hardware::makeSymlink(pair.slave_path, pty);
-    if (!e.empty()) {
-      std::fprintf(stderr, "agi firmware: %s\n", e.c_str());
-      hardware::closeFd(pair.slave);
-      hardware::closeFd(pair.master);
-      return 1;
-    }
-    fd = pair.master;
-  } else {
-    const hardware::PortResult r = hardware::openSerialPort(serial, cfg->baud);
-    if (!r.ok()) {
-      std::fprintf(stderr, "agi firmware: %s\n", r.error.c_str());
-      return 1;
-    }
-    fd = r.fd;
+  VehiclePort port;
+  const std::string error =
+      !a.pty.empty() ? port.openPty(a.pty)
+                     : port.openDevice(a.serial, [&](const std::string& d, std::string& e) {
+                         const hardware::PortResult r = hardware::openSerialPort(d, cfg->baud);
+                         e = r.error;
+                         return r.fd;
+                       });
+  if (!error.empty()) {
+    std::fprintf(stderr, "agi firmware: %s\n", error.c_str());
+    return 1;
   }
+  const int fd = port.fd();
 
   int rc = 0;
   {
-    Vehicle vehicle(*cfg, fd, quiet);
+    Vehicle vehicle(*cfg, fd, a.quiet);
     const std::string e = vehicle.start();
     if (!e.empty()) {
       std::fprintf(stderr, "agi firmware: %s\n", e.c_str());
       rc = 1;
     } else {
-      std::printf("agi firmware: %s %s%s%s, %d baud, mocap %s%d, ready\n", pty.empty() ? "serial" : "pty",
-                  pty.empty() ? serial.c_str() : pty.c_str(), pty.empty() ? "" : " -> ",
-                  pty.empty() ? "" : pair.slave_path.c_str(), cfg->baud, cfg->mocap_port > 0 ? "udp 127.0.0.1:" : "off ",
-                  cfg->mocap_port);
+      std::printf("agi firmware: %s, %d baud, mocap %s%d, ready\n", port.describe().c_str(), cfg->baud,
+                  cfg->mocap_port > 0 ? "udp 127.0.0.1:" : "off ", cfg->mocap_port);
       std::fflush(stdout);
-      vehicle.run(duration);
+      vehicle.run(a.duration);
       vehicle.summary(stdout);
       std::fflush(stdout);
     }
   }
-  if (!pty.empty()) {
-    char target[256] = {};
-    const ssize_t n = ::readlink(pty.c_str(), target, sizeof target - 1);
-    if (n > 0 && pair.slave_path == std::string(target, static_cast<std::size_t>(n))) ::unlink(pty.c_str());
-    hardware::closeFd(pair.slave);
-    hardware::closeFd(pair.master);
-  } else {
-    hardware::closeFd(fd);
-  }
+  port.close();
   return rc;
 }
 
