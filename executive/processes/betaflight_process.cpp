@@ -62,10 +62,7 @@ struct BetaflightVehicleConfig {
   double receiver_timeout{0.1};
   RadioLinkParams radio;
   OffboardVehicleParams offboard;
-  int mocap_port{static_cast<int>(bridges::kMocapDefaultPort)};
-  Vector3 start_position{Vector3::Zero()};
-  double start_yaw{0.0};
-  double progress_period{2.0};
+  VehicleCommonConfig common;  ///< mocap port, start, progress period (vehicle_args.hpp)
 };
 
 bool executable(const std::string& path) { return !path.empty() && ::access(path.c_str(), X_OK) == 0; }
@@ -126,21 +123,7 @@ BetaflightVehicleConfig readConfig(const std::string& path) {
     in.fail("type", "sbus (a receiver's SBUS frames) or offboard (packets through the modelled radio link)");
   }
   in.finish();
-  if (root.has("mocap")) {
-    const ParamNode m = root.child("mocap");
-    c.mocap_port = m.get<int>("port", c.mocap_port);
-    m.require(c.mocap_port >= 0 && c.mocap_port <= 65535, "port", "a UDP port in [0, 65535] (0: no mocap)");
-    m.finish();
-  }
-  if (root.has("start")) {
-    const ParamNode s = root.child("start");
-    c.start_position = s.get<Vector3>("position", c.start_position);
-    c.start_yaw = s.get<double>("yaw", c.start_yaw);
-    s.require(std::isfinite(c.start_yaw), "yaw", "a finite yaw [rad]");
-    s.finish();
-  }
-  c.progress_period = root.get<double>("progress_period", c.progress_period);
-  root.require(c.progress_period >= 0.0, "progress_period", "a period >= 0 s (0: no progress lines)");
+  readVehicleCommon(root, &c.common);
   root.finish();
   return c;
 }
@@ -159,8 +142,8 @@ class BetaflightVehicle {
         onboard_(c.model.mass, c.offboard) {
     QuadState s;
     s.t = 0.0;
-    s.p = c.start_position;
-    s.q = Quaternion(Eigen::AngleAxisd(c.start_yaw, Vector3::UnitZ()));
+    s.p = c.common.start_position;
+    s.q = Quaternion(Eigen::AngleAxisd(c.common.start_yaw, Vector3::UnitZ()));
     sim_.reset(s, RotorStart::kStopped);
     loop_ = std::make_unique<BetaflightSitlLoop>(sitl_, sim_, mapping_, c.loop);
     loop_->setArmed(false);
@@ -169,17 +152,17 @@ class BetaflightVehicle {
     loop_->setRcStreaming(c.input == Input::kOffboard);
   }
 
-  std::string start() { return mocap_.open(c_.mocap_port); }
+  std::string start() { return mocap_.open(c_.common.mocap_port); }
 
   Status run(double duration) {
-    double next_progress = c_.progress_period;
+    double next_progress = c_.common.progress_period;
     Status result = Status::kOk;
     while (stopSignal() == 0 && (duration <= 0.0 || sim_.time() < duration - 1e-9)) {
       const double chunk = duration > 0.0 ? std::min(kChunkS, duration - sim_.time()) : kChunkS;
       result = loop_->run(chunk, [this](const BetaflightSitlLoopSample& x) { step(x); });
       if (result != Status::kOk) break;
-      if (c_.progress_period > 0.0 && sim_.time() >= next_progress - 1e-9) {
-        next_progress += c_.progress_period;
+      if (c_.common.progress_period > 0.0 && sim_.time() >= next_progress - 1e-9) {
+        next_progress += c_.common.progress_period;
         if (!quiet_) progress(stdout);
       }
     }
@@ -211,7 +194,7 @@ class BetaflightVehicle {
                    onboard_.stats().valid, onboard_.stats().bad_crc, onboard_.stats().failsafes);
     }
     std::fprintf(out, "  mocap: %llu packets to 127.0.0.1:%d (%llu send errors)\n",
-                 static_cast<unsigned long long>(mocap_.sent()), c_.mocap_port,
+                 static_cast<unsigned long long>(mocap_.sent()), c_.common.mocap_port,
                  static_cast<unsigned long long>(mocap_.errors()));
   }
 
@@ -361,14 +344,8 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
     std::fprintf(stderr, "agi betaflight: %s\n", e.what());
     return 2;
   }
-  if (a.mocap_port >= 0) cfg->mocap_port = a.mocap_port;
+  applyVehicleArgs(a, &cfg->common);
   if (a.stand) cfg->sim.disturbance.added_mass = standAddedMass(cfg->model.collectiveThrustMax(), cfg->model.mass);
-  if (!a.start.empty()) {
-    double x = 0, y = 0, z = 0, yaw = 0;
-    parseStart(a.start, &x, &y, &z, &yaw);
-    cfg->start_position = Vector3(x, y, z);
-    cfg->start_yaw = yaw;
-  }
   installStopHandlers();
 
   // The SITL first (seconds: settings, save, restart); the line appears once the vehicle can answer on it.
@@ -404,7 +381,7 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
     }
     std::printf("agi betaflight: %s, input %s, mocap %s%d, firmware %s, SITL pid %d%s, ready\n",
                 port.describe().c_str(), cfg->input == Input::kSbus ? "sbus" : "offboard",
-                cfg->mocap_port > 0 ? "udp 127.0.0.1:" : "off ", cfg->mocap_port, sitl.version().c_str(),
+                cfg->common.mocap_port > 0 ? "udp 127.0.0.1:" : "off ", cfg->common.mocap_port, sitl.version().c_str(),
                 static_cast<int>(sitl.pid()), sitl.realtime() ? " (SCHED_FIFO)" : "");
     std::fflush(stdout);
     const Status s = vehicle.run(a.duration);

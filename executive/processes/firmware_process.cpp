@@ -63,13 +63,9 @@ struct VehicleConfig {
   FirmwareLowLevelControllerParams firmware;
   SensorSuiteParams sensors;
   int baud{1'000'000};
-  int mocap_port{kMocapDefaultPortInt()};
-  Vector3 start_position{Vector3::Zero()};
-  double start_yaw{0.0};
-  double progress_period{2.0};
+  VehicleCommonConfig common;  ///< mocap port, start, progress period (vehicle_args.hpp)
   int fifo_priority{0};  ///< > 0: the period loop under SCHED_FIFO at this priority when allowed
 
-  static constexpr int kMocapDefaultPortInt() { return static_cast<int>(bridges::kMocapDefaultPort); }
 };
 
 VehicleConfig readConfig(const std::string& path) {
@@ -94,21 +90,7 @@ VehicleConfig readConfig(const std::string& path) {
     link.require(c.baud > 0, "baud", "a positive baud rate [bit/s]");
     link.finish();
   }
-  if (root.has("mocap")) {
-    const ParamNode m = root.child("mocap");
-    c.mocap_port = m.get<int>("port", c.mocap_port);
-    m.require(c.mocap_port >= 0 && c.mocap_port <= 65535, "port", "a UDP port in [0, 65535] (0: no mocap)");
-    m.finish();
-  }
-  if (root.has("start")) {
-    const ParamNode s = root.child("start");
-    c.start_position = s.get<Vector3>("position", c.start_position);
-    c.start_yaw = s.get<double>("yaw", c.start_yaw);
-    s.require(std::isfinite(c.start_yaw), "yaw", "a finite yaw [rad]");
-    s.finish();
-  }
-  c.progress_period = root.get<double>("progress_period", c.progress_period);
-  root.require(c.progress_period >= 0.0, "progress_period", "a period >= 0 s (0: no progress lines)");
+  readVehicleCommon(root, &c.common);
   c.fifo_priority = root.get<int>("fifo_priority", c.fifo_priority);
   root.require(c.fifo_priority >= 0 && c.fifo_priority <= 99, "fifo_priority",
                "a SCHED_FIFO priority in 1..99, or 0 for the time-sharing scheduler");
@@ -159,11 +141,11 @@ class Vehicle {
     if (!check.ok()) return std::string("firmware parameters: ") + check.field + ": " + fc::toString(check.error);
     QuadState s;
     s.t = 0.0;
-    s.p = c_.start_position;
-    s.q = Quaternion(Eigen::AngleAxisd(c_.start_yaw, Vector3::UnitZ()));
+    s.p = c_.common.start_position;
+    s.q = Quaternion(Eigen::AngleAxisd(c_.common.start_yaw, Vector3::UnitZ()));
     if (sim_.reset(s, RotorStart::kStopped) != Status::kOk) return "start state rejected by the simulator";
     suite_.reset();
-    if (std::string e = mocap_.open(c_.mocap_port); !e.empty()) return e;
+    if (std::string e = mocap_.open(c_.common.mocap_port); !e.empty()) return e;
     return {};
   }
 
@@ -184,7 +166,7 @@ class Vehicle {
     const double bytes_per_period = c_.baud / kBitsPerByte * static_cast<double>(kPeriodNs) * 1e-9;
     std::int64_t next = monotonicNs();
     start_ns_ = next;
-    double next_progress = c_.progress_period;
+    double next_progress = c_.common.progress_period;
     for (;;) {
       if (stopSignal() != 0) break;
       if (duration > 0.0 && sim_.time() >= duration - 1e-9) break;
@@ -201,8 +183,8 @@ class Vehicle {
         ++reanchors_;
       }
       period(bytes_per_period);
-      if (c_.progress_period > 0.0 && sim_.time() >= next_progress - 1e-9) {
-        next_progress += c_.progress_period;
+      if (c_.common.progress_period > 0.0 && sim_.time() >= next_progress - 1e-9) {
+        next_progress += c_.common.progress_period;
         if (!quiet_) progress(stdout);
       }
     }
@@ -223,7 +205,7 @@ class Vehicle {
                  static_cast<unsigned long long>(rx_bytes_), n.frames_in, n.messages_in, n.commands_in,
                  d.frames_rejected(), d.bytes_dropped, n.refusals, n.timeouts,
                  static_cast<unsigned long long>(tx_bytes_), n.frames_out, n.feedback_out, n.tx_full, 100.0 * load(),
-                 c_.baud, static_cast<unsigned long long>(mocap_.sent()), c_.mocap_port,
+                 c_.baud, static_cast<unsigned long long>(mocap_.sent()), c_.common.mocap_port,
                  static_cast<unsigned long long>(mocap_.errors()));
   }
 
@@ -351,15 +333,9 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
     return 2;
   }
   if (baud > 0) cfg->baud = baud;
-  if (a.mocap_port >= 0) cfg->mocap_port = a.mocap_port;
+  applyVehicleArgs(a, &cfg->common);
   if (fifo_priority >= 0) cfg->fifo_priority = fifo_priority;
   if (a.stand) cfg->sim.disturbance.added_mass = standAddedMass(cfg->model.collectiveThrustMax(), cfg->model.mass);
-  if (!a.start.empty()) {
-    double x = 0, y = 0, z = 0, yaw = 0;
-    parseStart(a.start, &x, &y, &z, &yaw);
-    cfg->start_position = Vector3(x, y, z);
-    cfg->start_yaw = yaw;
-  }
 
   installStopHandlers();
   VehiclePort port;
@@ -385,7 +361,7 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
       rc = 1;
     } else {
       std::printf("agi firmware: %s, %d baud, mocap %s%d, ready\n", port.describe().c_str(), cfg->baud,
-                  cfg->mocap_port > 0 ? "udp 127.0.0.1:" : "off ", cfg->mocap_port);
+                  cfg->common.mocap_port > 0 ? "udp 127.0.0.1:" : "off ", cfg->common.mocap_port);
       std::fflush(stdout);
       vehicle.run(a.duration);
       vehicle.summary(stdout);

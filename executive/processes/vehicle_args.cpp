@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "modules/core/math.hpp"
+#include "modules/core/params.hpp"
 
 namespace agi {
 
@@ -44,6 +45,35 @@ bool parseStart(const std::string& text, double* x, double* y, double* z, double
   char tail = 0;
   return std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", x, y, z, yaw, &tail) == 4 && std::isfinite(*x) &&
          std::isfinite(*y) && std::isfinite(*z) && std::isfinite(*yaw);
+}
+
+void readVehicleCommon(const ParamNode& root, VehicleCommonConfig* c) {
+  if (root.has("mocap")) {
+    const ParamNode m = root.child("mocap");
+    c->mocap_port = m.get<int>("port", c->mocap_port);
+    m.require(c->mocap_port >= 0 && c->mocap_port <= 65535, "port", "a UDP port in [0, 65535] (0: no mocap)");
+    m.finish();
+  }
+  if (root.has("start")) {
+    const ParamNode s = root.child("start");
+    c->start_position = s.get<Vector3>("position", c->start_position);
+    c->start_yaw = s.get<double>("yaw", c->start_yaw);
+    s.require(c->start_position.allFinite(), "position", "a finite position [m]");
+    s.require(std::isfinite(c->start_yaw), "yaw", "a finite yaw [rad]");
+    s.finish();
+  }
+  c->progress_period = root.get<double>("progress_period", c->progress_period);
+  root.require(std::isfinite(c->progress_period) && c->progress_period >= 0.0, "progress_period",
+               "a period >= 0 s (0: no progress lines)");
+}
+
+void applyVehicleArgs(const VehicleArgs& a, VehicleCommonConfig* c) {
+  if (a.mocap_port >= 0) c->mocap_port = a.mocap_port;
+  double x = 0, y = 0, z = 0, yaw = 0;
+  if (!a.start.empty() && parseStart(a.start, &x, &y, &z, &yaw)) {
+    c->start_position = Vector3(x, y, z);
+    c->start_yaw = yaw;
+  }
 }
 
 double standAddedMass(double collective_thrust_max, double mass) { return 0.9 * collective_thrust_max / kGravity - mass; }
