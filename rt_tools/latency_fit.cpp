@@ -1,9 +1,10 @@
 #include "rt_tools/latency_fit.hpp"
 
+#include "modules/core/bounded_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -134,8 +135,8 @@ LatencyFit fitLatency(const std::vector<StepSample>& samples, LagShape shape, do
 }
 
 std::vector<StepSample> readLoadCellCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
+  // A FileReadError (a std::runtime_error) names the file: not regular, too large, or not readable.
+  std::istringstream in(readBoundedFile(path, kConfigFileLimit, "the load-cell CSV"));
   std::string line;
   int number = 0;
   auto fail = [&](const std::string& what) {

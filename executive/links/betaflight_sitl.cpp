@@ -1,6 +1,8 @@
 // The Betaflight SITL process and its sockets (see the header).
 #include "executive/links/betaflight_sitl.hpp"
 
+#include "modules/core/bounded_file.hpp"
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -147,9 +149,11 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 bool readBetaflightSettings(const std::string& path, std::vector<std::string>* lines, std::string& error) {
-  std::ifstream f(path);
-  if (!f) {
-    error = "cannot read the Betaflight settings file " + path;
+  std::istringstream f;
+  try {
+    f.str(readBoundedFile(path, kConfigFileLimit, "the Betaflight settings file"));
+  } catch (const FileReadError& e) {
+    error = e.what();
     return false;
   }
   lines->clear();

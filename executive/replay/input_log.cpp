@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
+#include "modules/core/bounded_file.hpp"
 #include "modules/core/params.hpp"
 
 namespace agi {
@@ -17,11 +16,11 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot read the file (to record it in the input log)");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+  try {
+    return readBoundedFile(path, kConfigFileLimit, "a configuration file (to record it in the input log)");
+  } catch (const FileReadError& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 // Each file once, in order, with its bytes and fingerprint.

@@ -1,21 +1,17 @@
 // InputLogReader: an input log read back and validated (the format is in input_log.hpp).
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "executive/replay/input_log.hpp"
 #include "executive/replay/input_log_format.hpp"
+#include "modules/core/bounded_file.hpp"
 
 namespace agi {
 
 using namespace input_log;
 
 InputLogReader::InputLogReader(const std::string& path) : path_(path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the input log");
-  std::ostringstream os;
-  os << in.rdbuf();
-  data_ = os.str();
+  // A FileReadError (a std::runtime_error) names the file: not regular, larger than kLogFileLimit, or unreadable.
+  data_ = readBoundedFile(path, kLogFileLimit, "the input log");
   in_ = rt::ByteReader(reinterpret_cast<const unsigned char*>(data_.data()), data_.size());
 
   need(sizeof kInputLogMagic, "the magic \"AGIINLOG\" (an agi input log)");

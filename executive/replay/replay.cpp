@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "executive/flight/flight.hpp"
+#include "modules/core/bounded_file.hpp"
 #include "modules/core/params.hpp"
 #include "rt_tools/command_line.hpp"
 #include "rt_tools/json_text.hpp"
@@ -196,12 +197,15 @@ class ConfigCopy {
   YAML::Node document(const std::string& file) {
     auto it = documents_.find(file);
     if (it != documents_.end()) return it->second;
-    std::ifstream in(local(file), std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
+    std::string text;
+    try {
+      text = readBoundedFile(local(file), kConfigFileLimit, "the recorded copy of " + file);
+    } catch (const FileReadError& e) {
+      throw ConfigError(e.what());
+    }
     YAML::Node root;
     try {
-      root = YAML::Load(text.str());
+      root = YAML::Load(text);
     } catch (const YAML::Exception& e) {
       throw ConfigError(file + " (recorded copy): YAML syntax error: " + e.msg);
     }
@@ -338,12 +342,20 @@ ReplayReport replayInputLog(const std::string& path, const ReplayOptions& option
   report.file = path;
   report.overrides = options.overrides;
   for (const RecordedFile& f : header.config.files) {
-    std::ifstream in(f.path, std::ios::binary);
-    std::stringstream now;
-    if (in) now << in.rdbuf();
-    if (!in) {
+    // The recorded path comes from the log: it may name a FIFO or /dev/zero now, hence the bounded read.
+    std::string now;
+    std::error_code ec;
+    if (!fs::exists(f.path, ec)) {
       report.notes.push_back(f.path + " is gone since the recording (replayed from the recorded copy)");
-    } else if (fnv1a64(now.str()) != f.fnv1a) {
+      continue;
+    }
+    try {
+      now = readBoundedFile(f.path, kConfigFileLimit, "the recorded configuration file");
+    } catch (const FileReadError& e) {
+      report.notes.push_back(std::string(e.what()) + " (replayed from the recorded copy)");
+      continue;
+    }
+    if (fnv1a64(now) != f.fnv1a) {
       report.notes.push_back(f.path + " changed since the recording (replayed from the recorded copy)");
     }
   }

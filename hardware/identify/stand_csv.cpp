@@ -1,12 +1,13 @@
 #include "hardware/identify/stand_csv.hpp"
 
+#include "modules/core/bounded_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -58,8 +59,8 @@ std::string trimmed(const std::string& s) {
 }  // namespace
 
 std::vector<StandSample> readStandCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the thrust-stand CSV");
+  // A FileReadError (a std::runtime_error) names the file: not regular, too large, or not readable.
+  std::istringstream in(readBoundedFile(path, kConfigFileLimit, "the thrust-stand CSV"));
   std::string line;
   int line_no = 0;
   std::array<int, 5> index{{-1, -1, -1, -1, -1}};

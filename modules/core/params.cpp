@@ -1,8 +1,9 @@
 #include "modules/core/params.hpp"
 
+#include "modules/core/bounded_file.hpp"
+
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace agi {
@@ -47,14 +48,23 @@ void ParamFileLog::note(const std::string& path) {
   }
 }
 
+namespace {
+// The text of a configuration file, or a ConfigError naming the file and why it cannot be one.
+std::string configText(const std::string& path) {
+  try {
+    return readBoundedFile(path, kConfigFileLimit, "the configuration file");
+  } catch (const FileReadError& e) {
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) throw ConfigError(e.what());
+    throw ConfigError(std::string(e.what()) + " (does it exist, relative to " +
+                      std::filesystem::current_path().string() + "?)");
+  }
+}
+}  // namespace
+
 ParamNode ParamNode::fromFile(const std::string& path) {
   ParamFileLog::note(path);
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file (does it exist, relative to " +
-                             std::filesystem::current_path().string() + "?)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return fromString(buffer.str(), path);
+  return fromString(configText(path), path);
 }
 
 ParamNode ParamNode::fromString(const std::string& text, const std::string& name) {
@@ -217,7 +227,17 @@ ParamNode ParamNode::child(const std::string& key) const {
 
 ParamNode ParamNode::childOrFile(const std::string& key) const {
   const YAML::Node n = lookup(key);
-  if (n.IsScalar()) return fromFile(getPath(key));
+  if (n.IsScalar()) {
+    // A file that cannot be a configuration is named with the key that points at it.
+    const std::string path = getPath(key);
+    std::string text;
+    try {
+      text = configText(path);
+    } catch (const ConfigError& e) {
+      fail(key, std::string("a map, or the path of a YAML file holding one (") + e.what() + ")");
+    }
+    return fromString(text, path);
+  }
   if (!n.IsMap()) fail(key, "a map, or the path of a YAML file holding one");
   return child(key);
 }

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "modules/core/bounded_file.hpp"
 #include "modules/core/params.hpp"
 #include "modules/references/flatness.hpp"
 
@@ -79,8 +80,12 @@ const std::vector<std::string>& trajectoryCsvColumns() {
 }
 
 TrajectoryTable readTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the trajectory file");
+  std::istringstream in;
+  try {
+    in.str(readBoundedFile(path, kConfigFileLimit, "the trajectory file"));
+  } catch (const FileReadError& e) {
+    throw ConfigError(e.what());
+  }
   return readTrajectoryCsv(in, path);
 }
 

@@ -1,9 +1,8 @@
 // TraceReader: a trace file read back and validated (the format is in trace_file.hpp).
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 
+#include "modules/core/bounded_file.hpp"
 #include "rt_tools/text_util.hpp"
 #include "rt_tools/trace/trace_file.hpp"
 #include "rt_tools/trace/trace_format.hpp"
@@ -44,16 +43,13 @@ const char* chunkName(std::uint32_t type) {
   throw TraceFormatError(concat({path, ": byte ", std::to_string(at), ": ", msg}));
 }
 
-std::vector<unsigned char> readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw TraceFormatError(concat({path, ": cannot open the trace file: ", std::strerror(errno)}));
-  const std::streamoff file_size = in.tellg();
-  std::vector<unsigned char> bytes(file_size > 0 ? static_cast<std::size_t>(file_size) : 0);
-  in.seekg(0);
-  if (!bytes.empty() && !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
-    throw TraceFormatError(concat({path, ": reading the trace file failed"}));
+// A trace is user input like any file: regular, and at most kLogFileLimit (modules/core/bounded_file.hpp).
+std::string readWholeFile(const std::string& path) {
+  try {
+    return readBoundedFile(path, kLogFileLimit, "the trace file");
+  } catch (const FileReadError& e) {
+    throw TraceFormatError(e.what());
   }
-  return bytes;
 }
 
 // The file's chunks, one parse() per chunk; every field read is bounds-checked against its chunk (ShortRead).
@@ -61,13 +57,14 @@ class ChunkParser {
  public:
   ChunkParser(const std::string& path, TraceData& t) : path_(path), t_(t) {}
 
-  void preamble(const std::vector<unsigned char>& bytes) {
-    const std::size_t size = bytes.size();
+  void preamble(const std::string& file) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
+    const std::size_t size = file.size();
     if (size < kPreambleBytes) {
       fail(0, concat({"expected a 16-byte preamble (magic 'AGITRACE', version, record size), the file has ",
                       std::to_string(size), " bytes"}));
     }
-    if (std::memcmp(bytes.data(), kTraceMagic, sizeof kTraceMagic) != 0) {
+    if (std::memcmp(bytes, kTraceMagic, sizeof kTraceMagic) != 0) {
       std::string got;
       for (std::size_t i = 0; i < 8; ++i) {
         const char c = static_cast<char>(bytes[i]);
@@ -75,12 +72,12 @@ class ChunkParser {
       }
       fail(0, concat({"expected the magic 'AGITRACE', got '", got, "' (not an agi trace file)"}));
     }
-    t_.version = rt::loadLe<std::uint16_t>(bytes.data() + 8);
+    t_.version = rt::loadLe<std::uint16_t>(bytes + 8);
     if (t_.version < kTraceOldestVersion || t_.version > kTraceVersion) {
       fail(8, concat({"unknown version ", std::to_string(t_.version), " (this build reads versions ",
                       std::to_string(kTraceOldestVersion), " to ", std::to_string(kTraceVersion), ")"}));
     }
-    const auto record_bytes = rt::loadLe<std::uint16_t>(bytes.data() + 10);
+    const auto record_bytes = rt::loadLe<std::uint16_t>(bytes + 10);
     if (record_bytes != kRecordBytes) {
       fail(10, concat({"expected 32-byte records, the file says ", std::to_string(record_bytes)}));
     }
@@ -269,14 +266,15 @@ class ChunkParser {
 }  // namespace
 
 TraceData TraceReader::read(const std::string& path, const TraceReadOptions& options) {
-  const std::vector<unsigned char> bytes = readWholeFile(path);
+  const std::string file = readWholeFile(path);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
   TraceData t;
   t.path = path;
   ChunkParser parser(path, t);
-  parser.preamble(bytes);
+  parser.preamble(file);
   const auto fail = [&parser](std::size_t at, const std::string& msg) { parser.fail(at, msg); };
 
-  const std::size_t size = bytes.size();
+  const std::size_t size = file.size();
   t.records.reserve(size / kRecordBytes);  // an upper bound: one allocation, no copies while blocks append
   std::size_t at = kPreambleBytes;
   std::size_t last_complete = at;
@@ -302,7 +300,7 @@ TraceData TraceReader::read(const std::string& path, const TraceReadOptions& opt
                          " left)"}));
       break;
     }
-    const unsigned char* head = bytes.data() + at;
+    const unsigned char* head = bytes + at;
     const auto type = rt::loadLe<std::uint32_t>(head);
     const auto length = rt::loadLe<std::uint32_t>(head + 4);
     const auto crc = rt::loadLe<std::uint32_t>(head + 8);

@@ -12,6 +12,8 @@
 #include "executive/flight/flight.hpp"
 #include "executive/replay/input_log.hpp"
 #include "executive/replay/replay.hpp"
+#include "modules/core/bounded_file.hpp"
+#include "tests/support/hostile_files.hpp"
 #include "test_flight_setup.hpp"
 #include "tests/support/allocation_counter.hpp"
 
@@ -395,6 +397,26 @@ TEST(ReplaySecurity, RecordedPathsThatWouldLeaveThePrivateFolderAreRefusedBefore
   EXPECT_NE(unsafeRecordedPath(std::string("/a/b\0c", 7)), "");
   std::error_code ec;
   fs::remove_all(dir, ec);
+}
+
+TEST(BoundedInputLog, DevZeroAFifoAndAFileOverTheLimitAreRefusedBeforeReading) {
+  test::HostileFiles files;
+  auto message = [](const std::string& path) {
+    try {
+      InputLogReader reader(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_NE(message("/dev/zero").find("/dev/zero: the input log is a character device: expected a regular file"),
+            std::string::npos);
+  const std::string fifo = files.fifo();
+  EXPECT_NE(message(fifo).find(fifo + ": the input log is a FIFO"), std::string::npos) << message(fifo);
+  const std::string huge = files.sparse(kLogFileLimit + 1, "huge.agiinlog");
+  EXPECT_NE(message(huge).find(huge + ": the input log has 2147483649 bytes: expected at most 2147483648 bytes (2 GiB)"),
+            std::string::npos)
+      << message(huge);
 }
 
 }  // namespace

@@ -13,6 +13,9 @@
 
 #include "hardware/identify/synthetic_stand.hpp"
 
+#include "modules/core/bounded_file.hpp"
+#include "tests/support/hostile_files.hpp"
+
 namespace agi::hardware {
 namespace {
 
@@ -142,6 +145,22 @@ TEST(Identify, RecordWithoutStepsStillFitsTheMaps) {
   EXPECT_TRUE(r.steps.empty());
   EXPECT_NEAR(r.thrust_pure.c, 1.51e-6, 1e-12);
   EXPECT_NE(formatIdentify(r, "sweep").find("no command steps"), std::string::npos);
+}
+
+TEST(BoundedStandCsv, AFifoAndAHugeFileAreRefusedNamingTheFile) {
+  test::HostileFiles files;
+  auto message = [](const std::string& path) {
+    try {
+      readStandCsv(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  const std::string fifo = files.fifo();
+  EXPECT_NE(message(fifo).find(fifo + ": the thrust-stand CSV is a FIFO"), std::string::npos) << message(fifo);
+  const std::string huge = files.sparse(kConfigFileLimit + 1, "huge.csv");
+  EXPECT_NE(message(huge).find(huge + ": the thrust-stand CSV has 16777217 bytes"), std::string::npos) << message(huge);
 }
 
 }  // namespace

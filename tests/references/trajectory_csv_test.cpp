@@ -6,8 +6,10 @@
 #include <random>
 #include <sstream>
 
+#include "modules/core/bounded_file.hpp"
 #include "modules/core/params.hpp"
 #include "modules/references/circle_reference.hpp"
+#include "tests/support/hostile_files.hpp"
 #include "tests/references/test_support.hpp"
 
 namespace agi {
@@ -158,6 +160,24 @@ TEST(TrajectoryCsv, ReadsTheTogtRaceTrajectory) {
   EXPECT_NEAR(top, 19.3, 0.1);
   EXPECT_TRUE(table.rows.front().p.isApprox(Vector3(-5.0, 4.5, 1.2)));
   for (const auto& r : table.rows) EXPECT_NEAR(r.q.norm(), 1.0, 1e-12);
+}
+
+TEST(BoundedTrajectoryCsv, DevZeroAFifoAndAHugeFileAreConfigErrorsNamingTheFile) {
+  test::HostileFiles files;
+  auto message = [](const std::string& path) {
+    try {
+      readTrajectoryCsv(path);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_NE(message("/dev/zero").find("/dev/zero: the trajectory file is a character device"), std::string::npos);
+  const std::string fifo = files.fifo();
+  EXPECT_NE(message(fifo).find(fifo + ": the trajectory file is a FIFO"), std::string::npos);
+  const std::string huge = files.sparse(kConfigFileLimit + 1, "huge.csv");
+  EXPECT_NE(message(huge).find(huge + ": the trajectory file has 16777217 bytes: expected at most"), std::string::npos)
+      << message(huge);
 }
 
 }  // namespace

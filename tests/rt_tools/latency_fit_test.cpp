@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "modules/core/bounded_file.hpp"
+#include "tests/support/hostile_files.hpp"
+
 namespace agi {
 namespace {
 
@@ -105,6 +108,21 @@ TEST(LatencyFit, RejectsARecordWithoutAStep) {
   std::vector<StepSample> flat;
   for (int k = 0; k < 50; ++k) flat.push_back({0.001 * k, 2.0, 2.0});
   EXPECT_THROW(fitLatency(flat, LagShape::kThrust), std::invalid_argument);
+}
+
+TEST(BoundedLoadCellCsv, DevZeroAndAHugeFileAreRefusedNamingTheFile) {
+  test::HostileFiles files;
+  auto message = [](const std::string& path) {
+    try {
+      readLoadCellCsv(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_NE(message("/dev/zero").find("/dev/zero: the load-cell CSV is a character device"), std::string::npos);
+  const std::string huge = files.sparse(kConfigFileLimit + 1, "huge.csv");
+  EXPECT_NE(message(huge).find(huge + ": the load-cell CSV has 16777217 bytes"), std::string::npos) << message(huge);
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 #include <gtest/gtest.h>
 
 #include "modules/core/params.hpp"
+#include "modules/core/bounded_file.hpp"
+#include "tests/support/hostile_files.hpp"
 #include "rt_tools/child_process.hpp"
 #include "rt_tools/trace/tracer.hpp"
 #include "tests/rt_tools/trace_synthetic.hpp"
@@ -406,6 +408,19 @@ TEST(TraceWriterOptions, LoadsAndValidatesItsKeys) {
   EXPECT_TRUE(agi::test::configError(load("drain_period_ms: 0\n"),
                                      {"t.yaml:1:", "drain_period_ms", "= '0': expected a drain period in [1, 1000] ms"}));
   EXPECT_TRUE(agi::test::configError(load("drain_period: 10\n"), {"t.yaml:1:", "drain_period", "is not known here"}));
+}
+
+TEST(BoundedTraceFile, ADirectoryAFifoAndAFileOverTheLimitAreRefusedNamingTheFile) {
+  agi::test::HostileFiles files;
+  const std::string dir = files.directory();
+  EXPECT_NE(readError(dir).find(dir + ": the trace file is a directory: expected a regular file"), std::string::npos)
+      << readError(dir);
+  const std::string fifo = files.fifo();
+  EXPECT_NE(readError(fifo).find(fifo + ": the trace file is a FIFO"), std::string::npos) << readError(fifo);
+  const std::string huge = files.sparse(kLogFileLimit + 1, "huge.agitrace");
+  EXPECT_NE(readError(huge).find("the trace file has 2147483649 bytes: expected at most 2147483648 bytes (2 GiB)"),
+            std::string::npos)
+      << readError(huge);
 }
 
 }  // namespace

@@ -1,0 +1,32 @@
+#pragma once
+// Whole-file reads with a size limit, for every file a user hands us (configurations, CSVs, traces, input logs).
+// A path may name anything: /dev/zero never ends, a FIFO blocks its reader until someone writes, a directory
+// "reads" as an error deep inside a parser, and a huge file costs gigabytes before its first error. So the file
+// is opened without blocking, must be a regular file, and is refused when larger than the limit before any byte
+// is read; the read itself stops at the limit too (a file that grows meanwhile, or a /proc file that reports 0).
+// Set-up code only.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace agi {
+
+/// Configuration files: YAML sections, quadrotors, trajectory and thrust-stand CSVs. The largest we ship is a few
+/// hundred kB; a sampled reference of 60 s at 1 kHz in the 30-column CSV is about 10 MB.
+inline constexpr std::uint64_t kConfigFileLimit = std::uint64_t{16} << 20;
+/// Recorded flights: execution traces and input logs. The mission timeout's bound (1200 s) at 1 kHz is about
+/// 0.9 GB of input log (a tick record is 720 bytes) and less of trace; the reader holds the whole file in memory.
+inline constexpr std::uint64_t kLogFileLimit = std::uint64_t{2} << 30;
+
+/// Why a file could not be read: the message names the file, what it was read as and what was expected.
+class FileReadError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The whole content of `path`. `what` says what the file is read as ("the configuration file", "the trace file")
+/// for messages: "<path>: cannot open <what>: <reason>", "<path>: <what> is a FIFO: expected a regular file",
+/// "<path>: <what> has N bytes: expected at most L bytes (16 MiB)". Throws FileReadError.
+std::string readBoundedFile(const std::string& path, std::uint64_t limit, const std::string& what);
+
+}  // namespace agi
