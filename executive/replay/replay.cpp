@@ -199,7 +199,7 @@ class ConfigCopy {
     if (it != documents_.end()) return it->second;
     std::string text;
     try {
-      text = readBoundedFile(local(file), kConfigFileLimit, "the recorded copy of " + file);
+      text = readBoundedFile(local(file), kYamlFileLimit, "the recorded copy of " + file);
     } catch (const FileReadError& e) {
       throw ConfigError(e.what());
     }

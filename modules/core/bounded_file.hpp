@@ -11,8 +11,11 @@
 
 namespace agi {
 
-/// Configuration files: YAML sections, quadrotors, trajectory and thrust-stand CSVs. The largest we ship is a few
-/// hundred kB; a sampled reference of 60 s at 1 kHz in the 30-column CSV is about 10 MB.
+/// YAML configuration files. The largest we ship is 6 kB. yaml-cpp is the cost: measured here, 16 MiB of a flow
+/// list of short numbers takes 25 s and 3.9 GB before any check of ours can run; 1 MiB about 1.5 s and 0.25 GB.
+inline constexpr std::uint64_t kYamlFileLimit = std::uint64_t{1} << 20;
+/// Other configuration files, read line by line: trajectory, thrust-stand and load-cell CSVs, Betaflight settings.
+/// A sampled reference of 60 s at 1 kHz in the 30-column CSV is about 10 MB.
 inline constexpr std::uint64_t kConfigFileLimit = std::uint64_t{16} << 20;
 /// Recorded flights: execution traces and input logs. The mission timeout's bound (1200 s) at 1 kHz is about
 /// 0.9 GB of input log (a tick record is 720 bytes) and less of trace; the reader holds the whole file in memory.

@@ -1,6 +1,7 @@
 #include "modules/core/params.hpp"
 
 #include "modules/core/bounded_file.hpp"
+#include "modules/core/yaml_document.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -52,7 +53,7 @@ namespace {
 // The text of a configuration file, or a ConfigError naming the file and why it cannot be one.
 std::string configText(const std::string& path) {
   try {
-    return readBoundedFile(path, kConfigFileLimit, "the configuration file");
+    return readBoundedFile(path, kYamlFileLimit, "the configuration file");
   } catch (const FileReadError& e) {
     std::error_code ec;
     if (std::filesystem::exists(path, ec)) throw ConfigError(e.what());
@@ -75,6 +76,7 @@ ParamNode ParamNode::fromString(const std::string& text, const std::string& name
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(name + ": expected a YAML map at the top level");
+  checkYamlDocument(root, name);
   return ParamNode(root, name, "");
 }
 
@@ -268,7 +270,13 @@ std::vector<ParamNode> ParamNode::elements() const {
 void ParamNode::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    // fromString refuses non-scalar keys; a node built in code may still hold one, and as<std::string>() would
+    // throw yaml-cpp's bare "bad conversion".
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(location(kv.first) + ": key '" + (key_path_.empty() ? std::string("<root>") : key_path_) +
+                        "' holds a key that is not a name: expected plain keys");
+    }
+    const std::string key = kv.first.Scalar();
     if (read_->count(key) == 0) {
       std::string known;
       for (const auto& k : *read_) known += (known.empty() ? "" : ", ") + k;

@@ -3,3 +3,4 @@ agi_add_test(NAME core_integrator_test SOURCES integrator_test.cpp LIBS agi_core
 agi_add_test(NAME core_params_test SOURCES params_test.cpp LIBS agi_core)
 agi_add_test(NAME core_quadrotor_test SOURCES quadrotor_test.cpp LIBS agi_core)
 agi_add_test(NAME core_bounded_file_test SOURCES bounded_file_test.cpp LIBS agi_core)
+agi_add_test(NAME core_yaml_document_test SOURCES yaml_document_test.cpp LIBS agi_core)

@@ -74,11 +74,11 @@ TEST(BoundedParamFile, ConfigurationFromAFifoOrADirectoryIsAConfigError) {
   EXPECT_TRUE(has(errorOf<ConfigError>([&] { ParamNode::fromFile(files.directory()); }), "is a directory"));
 }
 
-TEST(BoundedParamFile, ConfigurationOverSixteenMebibytesIsRefusedBeforeItIsRead) {
+TEST(BoundedParamFile, YamlOverOneMebibyteIsRefusedBeforeItIsParsed) {
   test::HostileFiles files;
-  const std::string p = files.sparse(kConfigFileLimit + 1);
+  const std::string p = files.sparse(kYamlFileLimit + 1);
   const std::string msg = errorOf<ConfigError>([&] { ParamNode::fromFile(p); });
-  EXPECT_TRUE(has(msg, p + ": the configuration file has 16777217 bytes: expected at most 16777216 bytes (16 MiB)"))
+  EXPECT_TRUE(has(msg, p + ": the configuration file has 1048577 bytes: expected at most 1048576 bytes (1 MiB)"))
       << msg;
 }
 
