@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include <CLI/CLI.hpp>
+#include "rt_tools/command_line.hpp"
 
 #include "hardware/hardware_command.hpp"
 #include "hardware/identify/identify.hpp"
@@ -49,15 +49,17 @@ int runIdentifyCommand(const std::vector<std::string>& args) {
   app.add_option("--out", out, "folder for identify.json and identify.png")->capture_default_str();
   app.add_flag("--no-plot", no_plot, "do not draw identify.png (default: draw it)");
   app.add_option("--min-step", fit.min_step, "a command change above this fraction of the command range is a step")
-      ->check(CLI::Range(1e-3, 1.0))
+      ->check(cli::inRange(1e-3, 1.0))
       ->capture_default_str();
   app.add_option("--tau-max", fit.tau_max, "largest motor time constant searched [s]")
-      ->check(CLI::Range(2e-3, 5.0))
+      ->check(cli::inRange(2e-3, 5.0))
       ->capture_default_str();
   app.add_option("--synthesize", synthesize,
                  "write a synthetic record (kingfisher c_t, c_q, tau 35 ms, dead time 3 ms, seeded noise: the "
                  "tests' generator) to this file and exit (default: off)");
-  app.add_option("--seed", seed, "noise seed for --synthesize")->capture_default_str();
+  app.add_option("--seed", seed, "noise seed for --synthesize")
+      ->check(cli::integerAtLeast(0))
+      ->capture_default_str();
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
     app.parse(reversed);

@@ -50,7 +50,7 @@ int runIpcBenchCommand(const std::vector<std::string>& args, const std::string& 
   app->add_option("--samples", o.samples, "measured rounds (each: every size over both transports)")
       ->check(cli::integerInRange(10, 10000000))->type_name("N");
   app->add_option("--warmup", o.warmup, "rounds before the measured ones, not recorded")
-      ->check(cli::integerAtLeast(0))->type_name("N");
+      ->check(cli::integerInRange(0, 10000000))->type_name("N");
   app->add_option("--gap-us", o.gap_us, "pause after each sample [us], so that the subscriber sleeps")
       ->check(cli::integerInRange(0, 1000000))->type_name("US");
   app->add_option("--priority", o.priority, "SCHED_FIFO priority of both measuring threads (0: SCHED_OTHER)")

@@ -8,6 +8,7 @@
 
 #include "executive/cli/commands.hpp"
 #include "executive/flight/flight.hpp"
+#include "modules/core/bounded_file.hpp"
 #include "modules/references/reference_report.hpp"
 #include "modules/references/sampled_reference.hpp"
 #include "modules/references/trajectory_csv.hpp"
@@ -73,7 +74,9 @@ int runPlan(const std::vector<std::string>& args) {
   app->add_option("CONFIG", config, "the flight's YAML (e.g. configs/race.yaml)")->required();
   app->add_option("--csv", csv, "write the sampled reference to FILE (the 30-column trajectory CSV)")
       ->type_name("FILE");
-  app->add_option("--dt", dt, "sample period of the CSV [s]")->check(positive())->type_name("S");
+  // Faster than the executive's highest rate (10 kHz) samples nothing new; the CSV must stay readable as a sampled
+  // reference (kConfigFileLimit), which bounds the rows below.
+  app->add_option("--dt", dt, "sample period of the CSV [s]")->check(inRange(1e-4, 1.0))->type_name("S");
   app->add_flag("--json", json, "the figures as one line of JSON on stdout (the text goes to stderr)");
   if (const std::optional<int> code = parse(*app, args)) return *code;
 
@@ -84,11 +87,22 @@ int runPlan(const std::vector<std::string>& args) {
   std::fprintf(text, "reference of %s (%s):\n%s", config.c_str(), ref.name(), report.toText(flight->model()).c_str());
   std::size_t rows = 0;
   if (!csv.empty()) {
-    std::vector<Setpoint> points;
     const double span = std::isfinite(ref.duration()) ? ref.duration() : 10.0;
-    for (double t = 0.0; t <= span + 1e-9; t += dt) {
+    const double samples = std::floor(span / dt + 1e-9) + 1.0;
+    if (samples > static_cast<double>(kMaxPlanRows)) {
+      std::fprintf(stderr,
+                   "agi plan: --dt: %g s over the reference's %.3f s gives %.0f rows: expected at most %zu rows "
+                   "(a CSV a sampled reference reads back, at most 64 MiB), so --dt >= %.6f s\n%s\n",
+                   dt, span, samples, kMaxPlanRows, span / static_cast<double>(kMaxPlanRows - 1),
+                   usageLine(*app).c_str());
+      return 2;
+    }
+    std::vector<Setpoint> points;
+    points.reserve(static_cast<std::size_t>(samples));
+    // t from the index, not summed: no drift and a known count.
+    for (std::size_t i = 0; i < static_cast<std::size_t>(samples); ++i) {
       Setpoint s;
-      ref.sample(std::min(t, span), &s);
+      ref.sample(std::min(static_cast<double>(i) * dt, span), &s);
       points.push_back(s);
     }
     writeTrajectoryCsv(csv, SampledReference::rowsFromSetpoints(points, flight->model()));

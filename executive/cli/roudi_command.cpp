@@ -19,7 +19,7 @@ int runRouDiCommand(const std::vector<std::string>& args) {
                                                    "(default: the same pools, built in)")
       ->type_name("FILE");
   app->add_option("--wait", options.lock_wait_s, "wait up to S seconds for another RouDi of agi to stop first")
-      ->check(cli::atLeast(0.0))->type_name("S");
+      ->check(cli::inRange(0.0, 3600.0))->type_name("S");
   CLI::Option* status_flag = app->add_flag("--status", status, "is a RouDi running? (exit code 0: yes, 1: no)");
   app->add_flag("--print-config", print, "the memory configuration as iceoryx TOML")->excludes(status_flag);
   if (const std::optional<int> code = cli::parse(*app, args)) return *code;

@@ -27,13 +27,16 @@ std::string serialVerdict(const std::vector<hardware::SerialPortFinding>& findin
 
 }  // namespace
 
+// The highest core number a cpu_set_t can name (CPU_SETSIZE - 1): a larger --cpu is a typo, not a core.
+constexpr long long kMaxCpu = 1023;
+
 int runRtCheck(const std::vector<std::string>& args) {
   auto app = makeApp("agi rt-check", "Is this machine ready for real-time flight (kernel, isolated cores, governor, "
                                      "limits, SCHED_FIFO, mlockall), and what to change.");
   rt::RtCheckOptions options;
   bool json = false;
   app->add_option("--cpu", options.cpu, "the core the loop will run on (-1: any isolated core will do)")
-      ->check(integerAtLeast(-1))->type_name("N");
+      ->check(integerInRange(-1, kMaxCpu))->type_name("N");
   app->add_option("--priority", options.priority, "the SCHED_FIFO priority to probe and to require")
       ->check(integerInRange(1, 99))->type_name("P");
   std::vector<std::string> ports;
@@ -76,11 +79,11 @@ int runRtBench(const std::vector<std::string>& args) {
   o.source_dir = AGI_SOURCE_DIR;
   app->add_option("--rate", o.rate_hz, "tick rate [Hz]")->check(inRange(10.0, 10000.0))->type_name("HZ");
   app->add_option("--duration", o.duration_s, "run time per side [s], split over the windows")
-      ->check(atLeast(1.0))->type_name("S");
+      ->check(inRange(1.0, 86400.0))->type_name("S");
   app->add_option("--windows", o.windows, "alternating windows per side (each at least 1 s)")
-      ->check(integerAtLeast(1))->type_name("N");
+      ->check(integerInRange(1, 86400))->type_name("N");
   app->add_option("--cpu", o.cpu, "the core of both (-1: the last online core)")
-      ->check(integerAtLeast(-1))->type_name("N");
+      ->check(integerInRange(-1, kMaxCpu))->type_name("N");
   app->add_option("--priority", o.priority, "SCHED_FIFO priority of both")->check(integerInRange(1, 99))
       ->type_name("P");
   app->add_flag("--load", o.load, "run stress-ng beside them");

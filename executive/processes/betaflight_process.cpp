@@ -2,7 +2,7 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
+#include "rt_tools/command_line.hpp"
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -360,9 +360,9 @@ int runBetaflightCommand(const std::vector<std::string>& args) {
   auto* serial_opt = app.add_option("--serial", serial, "a real serial port (SBUS: 100000 baud 8E2, through an inverter)");
   pty_opt->excludes(serial_opt);
   app.add_option("--mocap-port", mocap_port, "UDP port on 127.0.0.1 for mocap and truth (0: none; default 45454)")
-      ->check(CLI::Range(0, 65535));
+      ->check(cli::integerInRange(0, 65535));
   app.add_option("--duration", duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::inRange(0.0, 1e6));
   std::string start;
   app.add_option("--start", start, "where the vehicle stands: x,y,z,yaw [m, m, m, rad] (default: the config's start)");
   app.add_flag("--quiet", quiet, "no progress lines");

@@ -77,7 +77,7 @@ std::optional<int> parseProcessArgs(const std::vector<std::string>& args, const 
   app->add_option("CONFIG", out->config, "camera, perception and monitor YAML (e.g. configs/perception/race_640.yaml)")
       ->required();
   app->add_option("--duration", out->duration_s, "stop after S seconds (0: at SIGINT or SIGTERM)")
-      ->check(cli::atLeast(0.0))->type_name("S");
+      ->check(cli::inRange(0.0, 1e6))->type_name("S");
   app->add_flag("--json", out->json, "the counts as one line of JSON on stdout at exit (status lines go to stderr)");
   return cli::parse(*app, args);
 }

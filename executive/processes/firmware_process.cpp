@@ -6,7 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
+#include "rt_tools/command_line.hpp"
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -341,16 +341,16 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
   auto* serial_opt = app.add_option("--serial", serial, "a real serial port (/dev/ttyUSB0, ...)");
   pty_opt->excludes(serial_opt);
   app.add_option("--baud", baud, "line rate [bit/s] (default: the config's link.baud, 1000000)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::integerInRange(1, 100000000));
   app.add_option("--mocap-port", mocap_port, "UDP port on 127.0.0.1 for mocap and truth (0: none; default 45454)")
-      ->check(CLI::Range(0, 65535));
+      ->check(cli::integerInRange(0, 65535));
   app.add_option("--duration", duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::inRange(0.0, 1e6));
   int fifo_priority = -1;
   app.add_option("--fifo-priority", fifo_priority,
                  "run the period loop under SCHED_FIFO at this priority when allowed (0: time-sharing; default: the "
                  "config's fifo_priority, 0)")
-      ->check(CLI::Range(0, 99));
+      ->check(cli::integerInRange(0, 99));
   app.add_flag("--quiet", quiet, "no progress lines");
   bool stand = false;
   app.add_flag("--stand", stand, "hold the vehicle on a load cell (too heavy to lift: weight 90 % of the rotors' "

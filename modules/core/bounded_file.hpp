@@ -5,6 +5,7 @@
 // is opened without blocking, must be a regular file, and is refused when larger than the limit before any byte
 // is read; the read itself stops at the limit too (a file that grows meanwhile, or a /proc file that reports 0).
 // Set-up code only.
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -15,8 +16,11 @@ namespace agi {
 /// list of short numbers takes 25 s and 3.9 GB before any check of ours can run; 1 MiB about 1.5 s and 0.25 GB.
 inline constexpr std::uint64_t kYamlFileLimit = std::uint64_t{1} << 20;
 /// Other configuration files, read line by line: trajectory, thrust-stand and load-cell CSVs, Betaflight settings.
-/// A sampled reference of 60 s at 1 kHz in the 30-column CSV is about 10 MB.
-inline constexpr std::uint64_t kConfigFileLimit = std::uint64_t{16} << 20;
+/// The 30-column trajectory CSV takes about 590 bytes a row (measured on `agi plan --csv`): 64 MiB holds 100 s at
+/// 1 kHz with room to spare; read line by line, it costs well under a second.
+inline constexpr std::uint64_t kConfigFileLimit = std::uint64_t{64} << 20;
+/// Rows `agi plan --csv` writes at most: 100,000 of about 590 bytes stay within kConfigFileLimit.
+inline constexpr std::size_t kMaxPlanRows = 100'000;
 /// Recorded flights: execution traces and input logs. The mission timeout's bound (1200 s) at 1 kHz is about
 /// 0.9 GB of input log (a tick record is 720 bytes) and less of trace; the reader holds the whole file in memory.
 inline constexpr std::uint64_t kLogFileLimit = std::uint64_t{2} << 30;
@@ -29,7 +33,7 @@ class FileReadError : public std::runtime_error {
 
 /// The whole content of `path`. `what` says what the file is read as ("the configuration file", "the trace file")
 /// for messages: "<path>: cannot open <what>: <reason>", "<path>: <what> is a FIFO: expected a regular file",
-/// "<path>: <what> has N bytes: expected at most L bytes (16 MiB)". Throws FileReadError.
+/// "<path>: <what> has N bytes: expected at most L bytes (1 MiB)". Throws FileReadError.
 std::string readBoundedFile(const std::string& path, std::uint64_t limit, const std::string& what);
 
 }  // namespace agi

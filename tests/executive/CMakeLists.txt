@@ -145,3 +145,23 @@ agi_add_test(NAME firmware_process_test SOURCES firmware_process_test.cpp
              LIBS agi_hardware agi_mocap_packet agi_firmware_protocol agi_rt_tools)
 target_compile_definitions(firmware_process_test PRIVATE AGI_BINARY="$<TARGET_FILE:agi>")
 add_dependencies(firmware_process_test agi)
+
+# Numeric options: a bad or unbounded value is refused naming the option, before any work (a hang before).
+function(agi_bounded_option_test name regex)
+  add_test(NAME Agi.Bounded${name} COMMAND agi ${ARGN} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Agi.Bounded${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" TIMEOUT 30)
+endfunction()
+agi_bounded_option_test(PlanRefusesATinyDtNamingIt "agi plan: --dt: expected a number in \\[0.0001, 1\\], got '1e-300'"
+                        plan configs/race.yaml --dt 1e-300 --csv ${CMAKE_BINARY_DIR}/test_out/plan_tiny_dt.csv)
+agi_bounded_option_test(PlanRefusesADtThatIsNotANumberNamingIt "agi plan: --dt: expected a number in \\[0.0001, 1\\], got 'abc'"
+                        plan configs/race.yaml --dt abc)
+agi_bounded_option_test(PlanRefusesMoreRowsThanTheCsvReaderTakes
+                        "agi plan: --dt: 0.0001 s over the reference's 12.654 s gives 126545 rows: expected at most 100000 rows"
+                        plan configs/race.yaml --dt 0.0001 --csv ${CMAKE_BINARY_DIR}/test_out/plan_rows.csv)
+agi_bounded_option_test(RtBenchRefusesAnEndlessDuration "agi rt-bench: --duration: expected a number in \\[1, 86400\\], got '1e300'"
+                        rt-bench --duration 1e300)
+agi_bounded_option_test(RtCheckRefusesACoreNoCpuSetHolds "agi rt-check: --cpu: expected an integer in \\[-1, 1023\\], got '99999999999'"
+                        rt-check --cpu 99999999999)
+agi_bounded_option_test(FirmwareDurationNamesTheOption "--duration: expected a number in \\[0, 1e\\+06\\], got 'abc'"
+                        firmware configs/vehicles/firmware.yaml --pty ${CMAKE_BINARY_DIR}/test_out/never_made_pty --duration abc)
+agi_bounded_option_test(IdentifySeedNamesTheOption "--seed: expected an integer >= 0, got '-1'" identify --seed -1)

@@ -160,7 +160,7 @@ TEST(BoundedStandCsv, AFifoAndAHugeFileAreRefusedNamingTheFile) {
   const std::string fifo = files.fifo();
   EXPECT_NE(message(fifo).find(fifo + ": the thrust-stand CSV is a FIFO"), std::string::npos) << message(fifo);
   const std::string huge = files.sparse(kConfigFileLimit + 1, "huge.csv");
-  EXPECT_NE(message(huge).find(huge + ": the thrust-stand CSV has 16777217 bytes"), std::string::npos) << message(huge);
+  EXPECT_NE(message(huge).find(huge + ": the thrust-stand CSV has 67108865 bytes"), std::string::npos) << message(huge);
 }
 
 }  // namespace

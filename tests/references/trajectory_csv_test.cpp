@@ -176,7 +176,7 @@ TEST(BoundedTrajectoryCsv, DevZeroAFifoAndAHugeFileAreConfigErrorsNamingTheFile)
   const std::string fifo = files.fifo();
   EXPECT_NE(message(fifo).find(fifo + ": the trajectory file is a FIFO"), std::string::npos);
   const std::string huge = files.sparse(kConfigFileLimit + 1, "huge.csv");
-  EXPECT_NE(message(huge).find(huge + ": the trajectory file has 16777217 bytes: expected at most"), std::string::npos)
+  EXPECT_NE(message(huge).find(huge + ": the trajectory file has 67108865 bytes: expected at most"), std::string::npos)
       << message(huge);
 }
 

@@ -122,7 +122,7 @@ TEST(BoundedLoadCellCsv, DevZeroAndAHugeFileAreRefusedNamingTheFile) {
   };
   EXPECT_NE(message("/dev/zero").find("/dev/zero: the load-cell CSV is a character device"), std::string::npos);
   const std::string huge = files.sparse(kConfigFileLimit + 1, "huge.csv");
-  EXPECT_NE(message(huge).find(huge + ": the load-cell CSV has 16777217 bytes"), std::string::npos) << message(huge);
+  EXPECT_NE(message(huge).find(huge + ": the load-cell CSV has 67108865 bytes"), std::string::npos) << message(huge);
 }
 
 }  // namespace
