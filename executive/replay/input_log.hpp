@@ -15,13 +15,14 @@
 // the estimate, the setpoint, the command that went to the bridge, the pilot state, the pipeline that flew and the
 // guard's trip.
 //
-// File format, version 1. Little-endian; a double is its IEEE-754 bit pattern (u64); str = u32 size + bytes
+// File format, version 2 (version 1 had no record checksums; the reader refuses it by name). Little-endian; a double is its IEEE-754 bit pattern (u64); str = u32 size + bytes
 // (rt_tools/binary_codec.hpp).
 //   header   "AGIINLOG"  u32 version  f64 rate_hz  u32 outer_divisor  str config  str pipeline_file
 //            u32 file count, per file: str path  u64 fnv1a64  str bytes
 //            (config: absolute path of the flight's YAML; pipeline_file: "" or the file that replaced its
 //            `pipeline:` section, as `agi compare --pipeline` does; paths absolute and lexically normal)
-//   records  u8 type  u16 payload size  payload, in the order things happened:
+//   records  u8 type  u16 payload size  payload  u32 crc32(type, size, payload) (CRC-32/IEEE, as the trace's),
+//            in the order things happened:
 //     1 state  QuadState: 39 f64 in kStateFields order                                        312 bytes
 //     2 imu    f64 t, acc[3], gyro[3]                                                          56
 //     3 pose   f64 t, p[3], q w x y z                                                          64
@@ -31,7 +32,9 @@
 //     6 tick   u64 index, f64 t, u8 outer, u8 pilot, u8 pipeline, u8 guard, QuadState estimate (39 f64),
 //              QuadState setpoint (39 f64), Command: u8 mode, 9 f64 in kCommandFields order    717
 //     7 end    u64 ticks, u64 records (records before this one)                                16
-//   A file without its end record is truncated (the flight did not finish writing it).
+//   A file without its end record is truncated (the flight did not finish writing it). A record whose checksum
+//   does not match is refused at its offset before any field of it is used: a flipped byte is corruption, not "a
+//   first difference" of the replay.
 // Reading errors name the file, the byte offset and what was expected there (InputLogError).
 //
 // Recording (InputRecorder) is lockstep only and allocates nothing per tick: records go into a buffer sized at
@@ -53,7 +56,7 @@
 namespace agi {
 
 inline constexpr char kInputLogMagic[8] = {'A', 'G', 'I', 'I', 'N', 'L', 'O', 'G'};
-inline constexpr std::uint32_t kInputLogVersion = 1;
+inline constexpr std::uint32_t kInputLogVersion = 2;  // 2: a CRC-32 after each record
 
 enum class InputRecordType : std::uint8_t { kState = 1, kImu, kPose, kRotorSpeeds, kTask, kTick, kEnd };
 const char* toString(InputRecordType t);  ///< "state", "imu", ... ("?" when unknown)
@@ -170,8 +173,10 @@ class InputRecorder final : public InputObserver {
 
  private:
   static constexpr std::size_t kBufferSize = 64 * 1024;
-  /// Starts a record (flushing first when it would not fit) and returns a writer for its payload.
+  /// Starts a record (flushing first when it would not fit, checksum included) and returns a writer for its
+  /// payload; seal() appends the record's checksum once the payload is written.
   rt::ByteWriter begin(InputRecordType type, std::size_t payload);
+  void seal();
   void flush();
 
   std::string path_;
@@ -180,6 +185,7 @@ class InputRecorder final : public InputObserver {
   std::uint64_t bytes_{0};
   std::uint64_t ticks_{0};
   std::uint64_t records_{0};
+  std::size_t record_start_{0};  // where in buffer_ the record being written starts
   bool failed_{false};
 };
 

@@ -15,6 +15,7 @@ inline constexpr std::size_t kTaskBytes = 8 + 8 + 1 + 3 * 8 + 8 + 8 + 1 + 1 + 8 
 inline constexpr std::size_t kTickBytes = 8 + 8 + 4 + 2 * kStateBytes + 1 + kCommandFieldCount * 8;
 inline constexpr std::size_t kEndBytes = 16;
 inline constexpr std::size_t kRecordHead = 3;  // u8 type, u16 payload size
+inline constexpr std::size_t kRecordCrc = 4;   // u32 CRC-32 of head and payload, after the payload
 
 inline std::size_t payloadSize(InputRecordType t) {
   switch (t) {

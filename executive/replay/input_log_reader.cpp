@@ -1,9 +1,11 @@
 // InputLogReader: an input log read back and validated (the format is in input_log.hpp).
+#include <cstdio>
 #include <cstring>
 
 #include "executive/replay/input_log.hpp"
 #include "executive/replay/input_log_format.hpp"
 #include "modules/core/bounded_file.hpp"
+#include "rt_tools/trace/trace_file.hpp"
 
 namespace agi {
 
@@ -27,6 +29,11 @@ InputLogReader::InputLogReader(const std::string& path) : path_(path) {
   const std::size_t version_at = in_.offset();
   need(4, "the format version (u32)");
   header_.version = u32();
+  if (header_.version == 1) {
+    throw InputLogError(path_, version_at,
+                        "format version 1, expected " + std::to_string(kInputLogVersion) +
+                            ": written by an older agi, without record checksums (record the flight again)");
+  }
   if (header_.version != kInputLogVersion) {
     throw InputLogError(path_, version_at,
                         "format version " + std::to_string(header_.version) + ", expected " +
@@ -135,8 +142,21 @@ bool InputLogReader::next(InputRecord* record) {
                         std::string("a ") + toString(type) + " record's payload size " + std::to_string(size) +
                             ", expected " + std::to_string(payloadSize(type)));
   }
-  const std::string what = std::string("the payload of a ") + toString(type) + " record";
-  need(size, what.c_str());
+  const std::string what = std::string("the payload of a ") + toString(type) + " record and its checksum";
+  need(size + kRecordCrc, what.c_str());
+  // The checksum first: no field of a corrupt record is used (nor named as if it were the fault).
+  {
+    const auto* head = reinterpret_cast<const unsigned char*>(data_.data()) + record_offset_;
+    const std::uint32_t computed = trace::crc32(head, kRecordHead + size);
+    const std::uint32_t stored = rt::loadLe<std::uint32_t>(head + kRecordHead + size);
+    if (computed != stored) {
+      char hex[64];
+      std::snprintf(hex, sizeof hex, "stored %08x, computed %08x", stored, computed);
+      throw InputLogError(path_, record_offset_,
+                          std::string("a ") + toString(type) + " record of " + std::to_string(size) +
+                              " bytes whose checksum does not match (" + hex + "): the log is corrupt");
+    }
+  }
   switch (type) {
     case InputRecordType::kState: *record = state(); break;
     case InputRecordType::kImu: {
@@ -204,13 +224,14 @@ bool InputLogReader::next(InputRecord* record) {
       r.records = u64();
       *record = r;
       ended_ = true;
-      if (!in_.atEnd()) {
-        throw InputLogError(path_, in_.offset(),
-                            "the end of the file after the end record, found " + std::to_string(in_.left()) +
-                                " more bytes");
-      }
       break;
     }
+  }
+  in_.bytes(kRecordCrc, "the record's checksum");  // checked above
+  if (ended_ && !in_.atEnd()) {
+    throw InputLogError(path_, in_.offset(),
+                        "the end of the file after the end record, found " + std::to_string(in_.left()) +
+                            " more bytes");
   }
   return true;
 }

@@ -4,6 +4,7 @@
 #include "executive/replay/input_log.hpp"
 #include "executive/replay/input_log_format.hpp"
 #include "rt_tools/binary_codec.hpp"
+#include "rt_tools/trace/trace_file.hpp"
 
 namespace agi {
 
@@ -50,13 +51,19 @@ void InputRecorder::flush() {
 }
 
 rt::ByteWriter InputRecorder::begin(InputRecordType type, std::size_t payload) {
-  if (buffer_.size() + kRecordHead + payload > kBufferSize) flush();
-  bytes_ += kRecordHead + payload;
+  if (buffer_.size() + kRecordHead + payload + kRecordCrc > kBufferSize) flush();
+  bytes_ += kRecordHead + payload + kRecordCrc;
   ++records_;
+  record_start_ = buffer_.size();
   rt::ByteWriter w(buffer_);
   w.u8(static_cast<std::uint8_t>(type));
   w.u16(static_cast<std::uint16_t>(payload));
   return w;
+}
+
+void InputRecorder::seal() {
+  const std::uint32_t crc = trace::crc32(buffer_.data() + record_start_, buffer_.size() - record_start_);
+  rt::ByteWriter(buffer_).u32(crc);
 }
 
 namespace {
@@ -68,6 +75,7 @@ void putState(rt::ByteWriter& w, const QuadState& s) {
 void InputRecorder::measurement(const QuadState& truth) {
   rt::ByteWriter w = begin(InputRecordType::kState, kStateBytes);
   putState(w, truth);
+  seal();
 }
 
 void InputRecorder::measurement(const ImuSample& imu) {
@@ -75,6 +83,7 @@ void InputRecorder::measurement(const ImuSample& imu) {
   w.f64(imu.t);
   for (int k = 0; k < 3; ++k) w.f64(imu.acc[k]);
   for (int k = 0; k < 3; ++k) w.f64(imu.gyro[k]);
+  seal();
 }
 
 void InputRecorder::measurement(const Pose& pose) {
@@ -85,12 +94,14 @@ void InputRecorder::measurement(const Pose& pose) {
   w.f64(pose.q.x());
   w.f64(pose.q.y());
   w.f64(pose.q.z());
+  seal();
 }
 
 void InputRecorder::measurement(const RotorSpeedSample& speeds) {
   rt::ByteWriter w = begin(InputRecordType::kRotorSpeeds, kRotorBytes);
   w.f64(speeds.t);
   for (int k = 0; k < 4; ++k) w.f64(speeds.speeds[k]);
+  seal();
 }
 
 void InputRecorder::task(std::uint64_t tick, double t, const Task& task, bool accepted) {
@@ -110,6 +121,7 @@ void InputRecorder::task(std::uint64_t tick, double t, const Task& task, bool ac
   } else {
     for (int k = 0; k < 4; ++k) w.f64(NAN);
   }
+  seal();
 }
 
 void InputRecorder::tick(std::uint64_t index, double t, bool outer_tick, const Pilot& pilot) {
@@ -125,6 +137,7 @@ void InputRecorder::tick(std::uint64_t index, double t, bool outer_tick, const P
   putState(w, r.setpoint);
   w.u8(static_cast<std::uint8_t>(r.command.mode));
   for (const double v : packCommand(r.command)) w.f64(v);
+  seal();
   ++ticks_;
 }
 
@@ -134,6 +147,7 @@ void InputRecorder::finish() {
   rt::ByteWriter w = begin(InputRecordType::kEnd, kEndBytes);
   w.u64(ticks_);
   w.u64(records);
+  seal();
   flush();
   if (std::fclose(file_) != 0) failed_ = true;
   file_ = nullptr;

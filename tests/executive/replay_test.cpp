@@ -304,6 +304,48 @@ TEST_F(Replay, CorruptAndTruncatedLogsNameTheByteOffset) {
   }
 }
 
+TEST_F(Replay, BoundedAFlippedByteInAnyRecordIsCorruptionAtThatRecordsOffset) {
+  auto error = [](const std::string& path) -> std::pair<std::size_t, std::string> {
+    try {
+      replayInputLog(path);
+    } catch (const InputLogError& e) {
+      return {e.offset(), e.what()};
+    }
+    return {0, "no error"};
+  };
+  // The first record (a state), a tick mid-flight, and a flip in a checksum itself.
+  for (const std::size_t n : {std::size_t{0}, std::size_t{100}, std::size_t{101}}) {
+    const std::size_t at = recordOffset(n);
+    const std::size_t flip = n == 101 ? at : at + 3 + 9;  // record 101: its type byte is fine, flip the checksum below
+    const auto [where, what] = error(corrupted("flip" + std::to_string(n), [&](std::string* b) {
+      if (n == 101) {
+        const std::size_t size = static_cast<unsigned char>((*b)[flip + 1]) | static_cast<std::size_t>(
+            static_cast<unsigned char>((*b)[flip + 2])) << 8;
+        (*b)[flip + 3 + size] ^= 0x10;
+      } else {
+        (*b)[flip] ^= 0x01;  // one bit of a double: still a plausible number
+      }
+    }));
+    EXPECT_EQ(where, at) << what;
+    EXPECT_NE(what.find("byte " + std::to_string(at) + ": a "), std::string::npos) << what;
+    EXPECT_NE(what.find("whose checksum does not match (stored "), std::string::npos) << what;
+  }
+}
+
+TEST_F(Replay, BoundedAVersionOneLogIsNamedAsOlderWithoutChecksums) {
+  const std::string path = corrupted("v1", [](std::string* b) { (*b)[8] = 1; });
+  try {
+    InputLogReader reader(path);
+    ADD_FAILURE() << "a version 1 log was read";
+  } catch (const InputLogError& e) {
+    EXPECT_EQ(e.offset(), 8u);
+    EXPECT_NE(std::string(e.what()).find("format version 1, expected 2: written by an older agi, without record "
+                                         "checksums"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Replay, RecordingATickAllocatesNothing) {
   auto ex = test::makeExecutive();
   const std::string path = *dir_ + "/alloc.bin";
