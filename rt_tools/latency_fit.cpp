@@ -147,7 +147,9 @@ std::vector<StepSample> readLoadCellCsv(const std::string& path) {
     msg += what;
     throw std::runtime_error(msg);
   };
-  if (!std::getline(in, line)) {
+  const bool have_line = static_cast<bool>(std::getline(in, line));
+  stripUtf8Bom(line);
+  if (!have_line) {
     number = 1;
     fail("empty file, expected a header 't,command,force'");
   }

@@ -68,6 +68,7 @@ std::vector<StandSample> readStandCsv(const std::string& path) {
   std::vector<StandSample> out;
   while (std::getline(in, line)) {
     ++line_no;
+    if (line_no == 1) stripUtf8Bom(line);
     const std::string text = trimmed(line);
     if (text.empty() || text[0] == '#') continue;
     const std::vector<std::string> cells = split(text);

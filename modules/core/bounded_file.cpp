@@ -73,4 +73,10 @@ std::string readBoundedFile(const std::string& path, std::uint64_t limit, const 
   return out;
 }
 
+bool stripUtf8Bom(std::string& line) {
+  if (line.rfind("\xEF\xBB\xBF", 0) != 0) return false;
+  line.erase(0, 3);
+  return true;
+}
+
 }  // namespace agi

@@ -36,4 +36,8 @@ class FileReadError : public std::runtime_error {
 /// "<path>: <what> has N bytes: expected at most L bytes (1 MiB)". Throws FileReadError.
 std::string readBoundedFile(const std::string& path, std::uint64_t limit, const std::string& what);
 
+/// True (and the mark removed) when `line` starts with a UTF-8 byte-order mark: spreadsheets save CSVs with one,
+/// and left in place it becomes part of the first column's name ("missing column 't'").
+bool stripUtf8Bom(std::string& line);
+
 }  // namespace agi

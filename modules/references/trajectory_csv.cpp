@@ -97,6 +97,7 @@ TrajectoryTable readTrajectoryCsv(std::istream& in, const std::string& name) {
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
     ++line_no;
+    if (line_no == 1) stripUtf8Bom(line);
     if (!trim(line).empty()) header = split(line);
   }
   if (header.empty()) throw ConfigError(name + ": empty file: expected a header line naming the columns");

@@ -163,5 +163,14 @@ TEST(BoundedStandCsv, AFifoAndAHugeFileAreRefusedNamingTheFile) {
   EXPECT_NE(message(huge).find(huge + ": the thrust-stand CSV has 67108865 bytes"), std::string::npos) << message(huge);
 }
 
+TEST(BoundedStandCsv, AUtf8ByteOrderMarkBeforeTheHeaderIsSkipped) {
+  test::HostileFiles files;
+  const std::string p =
+      files.text("bom.csv", "\xEF\xBB\xBFt,command,rotor_speed,thrust,torque\n0,0.1,250,0.09,0.001\n");
+  const auto s = readStandCsv(p);
+  ASSERT_EQ(s.size(), 1U);
+  EXPECT_DOUBLE_EQ(s[0].thrust, 0.09);
+}
+
 }  // namespace
 }  // namespace agi::hardware

@@ -180,5 +180,17 @@ TEST(BoundedTrajectoryCsv, DevZeroAFifoAndAHugeFileAreConfigErrorsNamingTheFile)
       << message(huge);
 }
 
+TEST(BoundedTrajectoryCsv, AUtf8ByteOrderMarkBeforeTheHeaderIsSkipped) {
+  test::HostileFiles files;
+  const std::string p = files.text("bom.csv", "\xEF\xBB\xBFt,p_x,p_y,p_z\n0,1,2,3\n1,4,5,6\n");
+  const TrajectoryTable table = readTrajectoryCsv(p);
+  ASSERT_EQ(table.rows.size(), 2u);
+  EXPECT_EQ(table.rows[1].t, 1.0);
+  EXPECT_EQ(table.rows[1].p, Vector3(4, 5, 6));
+  // Only at the very start: a mark inside the header is still an unknown column (a warning), not silently eaten.
+  const std::string late = files.text("late.csv", "t,p_x,p_y,p_z,\xEF\xBB\xBFv_x\n0,1,2,3,0\n1,4,5,6,0\n");
+  ASSERT_FALSE(readTrajectoryCsv(late).warnings.empty());
+}
+
 }  // namespace
 }  // namespace agi
