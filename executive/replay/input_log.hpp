@@ -19,6 +19,7 @@
 // (rt_tools/binary_codec.hpp).
 //   header   "AGIINLOG"  u32 version  f64 rate_hz  u32 outer_divisor  str config  str pipeline_file
 //            u32 file count, per file: str path  u64 fnv1a64  str bytes
+//            u32 crc32(every header byte before it)
 //            (config: absolute path of the flight's YAML; pipeline_file: "" or the file that replaced its
 //            `pipeline:` section, as `agi compare --pipeline` does; paths absolute and lexically normal)
 //   records  u8 type  u16 payload size  payload  u32 crc32(type, size, payload) (CRC-32/IEEE, as the trace's),

@@ -74,6 +74,17 @@ InputLogReader::InputLogReader(const std::string& path) : path_(path) {
       throw InputLogError(path_, bytes_at, which + " (" + f.path + "): its bytes do not match its fingerprint");
     header_.config.files.push_back(std::move(f));
   }
+  // The rate, the divisor and the paths have no fingerprint of their own: the header's checksum covers them.
+  const std::size_t crc_at = in_.offset();
+  need(kRecordCrc, "the header's checksum (u32)");
+  const std::uint32_t stored = u32();
+  const std::uint32_t computed = trace::crc32(reinterpret_cast<const unsigned char*>(data_.data()), crc_at);
+  if (stored != computed) {
+    char hex[64];
+    std::snprintf(hex, sizeof hex, "stored %08x, computed %08x", stored, computed);
+    throw InputLogError(path_, crc_at, std::string("the header's checksum does not match (") + hex +
+                                           "): the header (rate, divisor, paths, files) is corrupt");
+  }
   if (header_.config.find(header_.config.config) == nullptr)
     throw InputLogError(path_, in_.offset(), "the configuration file " + header_.config.config + " among the recorded files");
 }

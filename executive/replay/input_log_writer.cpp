@@ -33,6 +33,7 @@ InputRecorder::InputRecorder(const std::string& path, const RecordedConfig& conf
     w.u64(f.fnv1a);
     w.string<std::uint32_t>(f.bytes);
   }
+  w.u32(trace::crc32(head.data(), head.size()));
   if (std::fwrite(head.data(), 1, head.size(), file_) != head.size()) failed_ = true;
   bytes_ = head.size();
 }

@@ -332,6 +332,19 @@ TEST_F(Replay, BoundedAFlippedByteInAnyRecordIsCorruptionAtThatRecordsOffset) {
   }
 }
 
+TEST_F(Replay, BoundedAFlippedByteInTheHeaderRateIsCorruptionNamingTheHeaderChecksum) {
+  // Byte 12..19 is the tick rate (f64): a flipped low bit is still a plausible rate.
+  const std::string path = corrupted("rate", [](std::string* b) { (*b)[12] ^= 0x01; });
+  try {
+    InputLogReader reader(path);
+    ADD_FAILURE() << "a log with a flipped rate was read";
+  } catch (const InputLogError& e) {
+    EXPECT_EQ(e.offset(), recordOffset(0) - 4) << e.what();  // the checksum sits just before the first record
+    EXPECT_NE(std::string(e.what()).find("the header's checksum does not match (stored "), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Replay, BoundedAVersionOneLogIsNamedAsOlderWithoutChecksums) {
   const std::string path = corrupted("v1", [](std::string* b) { (*b)[8] = 1; });
   try {
