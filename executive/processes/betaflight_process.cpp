@@ -2,7 +2,7 @@
 
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
+#include "rt_tools/command_line.hpp"
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
+#include "rt_tools/command_line.hpp"
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -317,12 +317,12 @@ int runFirmwareCommand(const std::vector<std::string>& args) {
                     "a real serial port (/dev/ttyUSB0, ...)");
   int baud = 0;
   app.add_option("--baud", baud, "line rate [bit/s] (default: the config's link.baud, 1000000)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::integerInRange(1, 100000000));
   int fifo_priority = -1;
   app.add_option("--fifo-priority", fifo_priority,
                  "run the period loop under SCHED_FIFO at this priority when allowed (0: time-sharing; default: the "
                  "config's fifo_priority, 0)")
-      ->check(CLI::Range(0, 99));
+      ->check(cli::integerInRange(0, 99));
   if (const int code = parseVehicleArgs(app, args, a); code >= 0) return code;
 
   std::optional<VehicleConfig> cfg;

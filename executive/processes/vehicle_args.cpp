@@ -1,11 +1,11 @@
 #include "executive/processes/vehicle_args.hpp"
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 
 #include "modules/core/math.hpp"
 #include "modules/core/params.hpp"
+#include "rt_tools/command_line.hpp"
 
 namespace agi {
 
@@ -16,9 +16,9 @@ void addVehicleOptions(CLI::App& app, VehicleArgs& a, const std::string& config_
   auto* serial_opt = app.add_option("--serial", a.serial, serial_help);
   pty_opt->excludes(serial_opt);
   app.add_option("--mocap-port", a.mocap_port, "UDP port on 127.0.0.1 for mocap and truth (0: none; default 45454)")
-      ->check(CLI::Range(0, 65535));
+      ->check(cli::integerInRange(0, 65535));
   app.add_option("--duration", a.duration, "stop after this much simulated time [s] (default: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::inRange(0.0, 1e6));
   app.add_option("--start", a.start, "where the vehicle stands: x,y,z,yaw [m, m, m, rad] (default: the config's start)");
   app.add_flag("--stand", a.stand, "hold the vehicle on a load cell (too heavy to lift: weight 90 % of the rotors' "
                                    "maximum thrust), for the latency stand through this path");

@@ -1,21 +1,19 @@
 // InputLogReader: an input log read back and validated (the format is in input_log.hpp).
+#include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "executive/replay/input_log.hpp"
 #include "executive/replay/input_log_format.hpp"
+#include "modules/core/bounded_file.hpp"
+#include "rt_tools/trace/trace_file.hpp"
 
 namespace agi {
 
 using namespace input_log;
 
 InputLogReader::InputLogReader(const std::string& path) : path_(path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the input log");
-  std::ostringstream os;
-  os << in.rdbuf();
-  data_ = os.str();
+  // A FileReadError (a std::runtime_error) names the file: not regular, larger than kLogFileLimit, or unreadable.
+  data_ = readBoundedFile(path, kLogFileLimit, "the input log");
   in_ = rt::ByteReader(reinterpret_cast<const unsigned char*>(data_.data()), data_.size());
 
   need(sizeof kInputLogMagic, "the magic \"AGIINLOG\" (an agi input log)");
@@ -31,6 +29,11 @@ InputLogReader::InputLogReader(const std::string& path) : path_(path) {
   const std::size_t version_at = in_.offset();
   need(4, "the format version (u32)");
   header_.version = u32();
+  if (header_.version == 1) {
+    throw InputLogError(path_, version_at,
+                        "format version 1, expected " + std::to_string(kInputLogVersion) +
+                            ": written by an older agi, without record checksums (record the flight again)");
+  }
   if (header_.version != kInputLogVersion) {
     throw InputLogError(path_, version_at,
                         "format version " + std::to_string(header_.version) + ", expected " +
@@ -70,6 +73,17 @@ InputLogReader::InputLogReader(const std::string& path) : path_(path) {
     if (fnv1a64(f.bytes) != f.fnv1a)
       throw InputLogError(path_, bytes_at, which + " (" + f.path + "): its bytes do not match its fingerprint");
     header_.config.files.push_back(std::move(f));
+  }
+  // The rate, the divisor and the paths have no fingerprint of their own: the header's checksum covers them.
+  const std::size_t crc_at = in_.offset();
+  need(kRecordCrc, "the header's checksum (u32)");
+  const std::uint32_t stored = u32();
+  const std::uint32_t computed = trace::crc32(reinterpret_cast<const unsigned char*>(data_.data()), crc_at);
+  if (stored != computed) {
+    char hex[64];
+    std::snprintf(hex, sizeof hex, "stored %08x, computed %08x", stored, computed);
+    throw InputLogError(path_, crc_at, std::string("the header's checksum does not match (") + hex +
+                                           "): the header (rate, divisor, paths, files) is corrupt");
   }
   if (header_.config.find(header_.config.config) == nullptr)
     throw InputLogError(path_, in_.offset(), "the configuration file " + header_.config.config + " among the recorded files");
@@ -139,8 +153,21 @@ bool InputLogReader::next(InputRecord* record) {
                         std::string("a ") + toString(type) + " record's payload size " + std::to_string(size) +
                             ", expected " + std::to_string(payloadSize(type)));
   }
-  const std::string what = std::string("the payload of a ") + toString(type) + " record";
-  need(size, what.c_str());
+  const std::string what = std::string("the payload of a ") + toString(type) + " record and its checksum";
+  need(size + kRecordCrc, what.c_str());
+  // The checksum first: no field of a corrupt record is used (nor named as if it were the fault).
+  {
+    const auto* head = reinterpret_cast<const unsigned char*>(data_.data()) + record_offset_;
+    const std::uint32_t computed = trace::crc32(head, kRecordHead + size);
+    const std::uint32_t stored = rt::loadLe<std::uint32_t>(head + kRecordHead + size);
+    if (computed != stored) {
+      char hex[64];
+      std::snprintf(hex, sizeof hex, "stored %08x, computed %08x", stored, computed);
+      throw InputLogError(path_, record_offset_,
+                          std::string("a ") + toString(type) + " record of " + std::to_string(size) +
+                              " bytes whose checksum does not match (" + hex + "): the log is corrupt");
+    }
+  }
   switch (type) {
     case InputRecordType::kState: *record = state(); break;
     case InputRecordType::kImu: {
@@ -208,13 +235,14 @@ bool InputLogReader::next(InputRecord* record) {
       r.records = u64();
       *record = r;
       ended_ = true;
-      if (!in_.atEnd()) {
-        throw InputLogError(path_, in_.offset(),
-                            "the end of the file after the end record, found " + std::to_string(in_.left()) +
-                                " more bytes");
-      }
       break;
     }
+  }
+  in_.bytes(kRecordCrc, "the record's checksum");  // checked above
+  if (ended_ && !in_.atEnd()) {
+    throw InputLogError(path_, in_.offset(),
+                        "the end of the file after the end record, found " + std::to_string(in_.left()) +
+                            " more bytes");
   }
   return true;
 }

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "modules/core/bounded_file.hpp"
 #include "modules/core/params.hpp"
 #include "modules/references/flatness.hpp"
 
@@ -79,8 +80,12 @@ const std::vector<std::string>& trajectoryCsvColumns() {
 }
 
 TrajectoryTable readTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the trajectory file");
+  std::istringstream in;
+  try {
+    in.str(readBoundedFile(path, kConfigFileLimit, "the trajectory file"));
+  } catch (const FileReadError& e) {
+    throw ConfigError(e.what());
+  }
   return readTrajectoryCsv(in, path);
 }
 
@@ -92,6 +97,7 @@ TrajectoryTable readTrajectoryCsv(std::istream& in, const std::string& name) {
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
     ++line_no;
+    if (line_no == 1) stripUtf8Bom(line);
     if (!trim(line).empty()) header = split(line);
   }
   if (header.empty()) throw ConfigError(name + ": empty file: expected a header line naming the columns");
