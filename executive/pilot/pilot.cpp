@@ -1,6 +1,7 @@
 #include "executive/pilot/pilot.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,22 +26,29 @@ const char* toString(PilotState s) {
 
 PilotParams PilotParams::fromParams(const ParamNode& node) {
   PilotParams p;
+  // Bounds a flight can fly (a height of 1e308 or a speed of 1e9 passed `agi check` and failed in flight): within
+  // a flight area of 100 m and the speeds a quadrotor's moves are planned at.
+  const auto within = [&node](const char* key, double value, double lo, double hi, const char* what) {
+    char range[64];
+    std::snprintf(range, sizeof range, " in [%g, %g]", lo, hi);
+    node.require(std::isfinite(value) && value >= lo && value <= hi, key, std::string(what) + range);
+  };
   p.takeoff_height = node.get<double>("takeoff_height", p.takeoff_height);
-  node.require(p.takeoff_height > 0.1, "takeoff_height", "a height above 0.1 m");
+  within("takeoff_height", p.takeoff_height, 0.1, 100.0, "a height [m]");
   p.takeoff_speed = node.get<double>("takeoff_speed", p.takeoff_speed);
-  node.require(p.takeoff_speed > 0.0, "takeoff_speed", "a positive speed [m/s]");
+  within("takeoff_speed", p.takeoff_speed, 0.01, 20.0, "a speed [m/s]");
   p.land_speed = node.get<double>("land_speed", p.land_speed);
-  node.require(p.land_speed > 0.0, "land_speed", "a positive speed [m/s]");
+  within("land_speed", p.land_speed, 0.01, 20.0, "a speed [m/s]");
   p.go_to_speed = node.get<double>("go_to_speed", p.go_to_speed);
-  node.require(p.go_to_speed > 0.0, "go_to_speed", "a positive speed [m/s]");
+  within("go_to_speed", p.go_to_speed, 0.01, 50.0, "a speed [m/s]");
   p.max_start_distance = node.get<double>("max_start_distance", p.max_start_distance);
-  node.require(p.max_start_distance > 0.0, "max_start_distance", "a positive distance [m]");
+  within("max_start_distance", p.max_start_distance, 1e-3, 1000.0, "a distance [m]");
   p.landed_height = node.get<double>("landed_height", p.landed_height);
-  node.require(p.landed_height > 0.0, "landed_height", "a positive height [m]");
+  within("landed_height", p.landed_height, 1e-3, 10.0, "a height [m]");
   p.landed_speed = node.get<double>("landed_speed", p.landed_speed);
-  node.require(p.landed_speed > 0.0, "landed_speed", "a positive speed [m/s]");
+  within("landed_speed", p.landed_speed, 1e-3, 10.0, "a speed [m/s]");
   p.landed_time = node.get<double>("landed_time", p.landed_time);
-  node.require(p.landed_time >= 0.0, "landed_time", "a time >= 0 [s]");
+  within("landed_time", p.landed_time, 0.0, 60.0, "a time [s]");
   node.finish();
   return p;
 }

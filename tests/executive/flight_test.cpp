@@ -1,5 +1,6 @@
 // Closed-loop flights through the whole executive (pilot, pipeline, simulator), with bounded tracking error.
 #include "executive/flight/flight.hpp"
+#include "executive/pilot/pilot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -115,6 +116,22 @@ TEST(FlightVerdict, AnErrorBeyondTheMissionsBoundIsNotCompleted) {
   const FlightSummary tight = flyText("tight", circle("  max_error: " + std::to_string(0.5 * ok.max_err_m) + "\n"));
   EXPECT_FALSE(tight.completed);
   EXPECT_NE(tight.failure.find("mission.max_error"), std::string::npos) << tight.failure;
+}
+
+// What `agi check` accepts, a flight can fly: a take-off height of 1e308 m or a non-finite speed is refused at
+// load, naming the key and the range.
+TEST(BoundedPilotParams, HeightsAndSpeedsAFlightCannotFlyAreRefusedNamingTheKey) {
+  for (const std::string bad : {"takeoff_height: 1.0e308", "go_to_speed: 1.0e6", "land_speed: 1.0e9", "landed_time: -1"}) {
+    try {
+      PilotParams::fromParams(ParamNode::fromString(bad + "\n", "pilot.yaml"));
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const ConfigError& e) {
+      const std::string key = bad.substr(0, bad.find(':'));
+      EXPECT_NE(std::string(e.what()).find("key '" + key + "'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(" in ["), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(PilotParams::fromParams(ParamNode::fromString("takeoff_height: 1.2\ngo_to_speed: 2.0\n", "p.yaml")));
 }
 
 }  // namespace
