@@ -174,6 +174,15 @@ TrajectoryTable readTrajectoryCsv(std::istream& in, const std::string& name) {
       throw ConfigError(os.str());
     }
     row.p = vec3(kP);
+    // The flight area: a reference 1e300 m away is finite but no flight (it flew and "completed" with RMSE inf).
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(row.p(k)) > kMaxReferenceDistance) {
+        const std::string col = groups()[static_cast<std::size_t>(kP)].columns[static_cast<std::size_t>(k)];
+        throw ConfigError(where + ": column " + std::to_string(index.at(col) + 1) + " '" + col + "' = '" +
+                          cells[index.at(col)] + "': expected a position within +-" +
+                          std::to_string(static_cast<int>(kMaxReferenceDistance)) + " m of the origin (the flight area)");
+      }
+    }
     if (present[kQ]) {
       Quaternion q(cell("q_w"), cell("q_x"), cell("q_y"), cell("q_z"));
       if (q.norm() < 1e-6)

@@ -23,6 +23,9 @@
 
 namespace agi {
 
+/// A reference row's position components must lie within this distance of the origin [m] (the flight area).
+inline constexpr double kMaxReferenceDistance = 1000.0;
+
 /// One row of the CSV, in SI units and the frames above.
 struct TrajectoryRow {
   double t{0.0};

@@ -140,6 +140,8 @@ TEST(TrajectoryCsv, ErrorsNameTheFileLineColumnAndWhatWasExpected) {
   expectCsvError(header, {"bad.csv:2", "at least one data row"});
   expectCsvError("t,p_x,p_y,p_z,q_w,q_x,q_y,q_z\n0,1,2,3,0,0,0,0\n", {"bad.csv:2", "'q_w'", "non-zero quaternion"});
   expectCsvError(header + "0,1,2,nan\n", {"bad.csv:2", "'p_z'", "finite"});
+  // Finite but beyond the flight area (such a reference flew and "completed" with an infinite RMSE).
+  expectCsvError(header + "0,1,2,3\n0.1,1e300,2,3\n", {"bad.csv:3", "column 2 'p_x'", "'1e300'", "within +-1000 m"});
   try {
     readTrajectoryCsv("/nonexistent/traj.csv");
     ADD_FAILURE();
