@@ -128,8 +128,8 @@ TEST(MocapPacket, AVersionOneDatagramIsRefusedAsTheOldVersion) {
   MocapPacket out;
   EXPECT_EQ(decode_mocap_packet(v1, out), MocapDecodeStatus::kOldVersion);
   EXPECT_NE(std::string(to_string(MocapDecodeStatus::kOldVersion)).find("version 1"), std::string::npos);
-  std::array<std::uint8_t, 11> stub{};  // not even magic and version
-  EXPECT_EQ(decode_mocap_packet(stub, out), MocapDecodeStatus::kShort);
+  std::array<std::uint8_t, 11> too_short{};  // not even magic and version
+  EXPECT_EQ(decode_mocap_packet(too_short, out), MocapDecodeStatus::kShort);
 }
 
 TEST(MocapPacket, DecodeLeavesTheOutputUntouchedOnError) {
